@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import jax.numpy as jnp
 
-__all__ = ["safe_pow", "safe_sqrt", "safe_arccos", "safe_log", "safe_exp", "safe_div"]
+__all__ = ["safe_pow", "pos_pow", "safe_sqrt", "safe_arccos", "safe_log", "safe_exp", "safe_div"]
 
 
 def safe_pow(x, n):
@@ -20,6 +20,17 @@ def safe_pow(x, n):
     pos = x > 0
     xs = jnp.where(pos, x, 1.0)
     return jnp.where(pos, xs**n, 0.0)
+
+
+def pos_pow(x, n):
+    """x^n for x > 0, 0 for x <= 0 (finite gradients), as exp(n log x).
+
+    The same values as :func:`safe_pow` to rounding; written with exp and log because XLA's CPU
+    ``pow`` costs several times as much per element. Every pressure-sinkage power law uses it.
+    """
+    pos = x > 0
+    xs = jnp.where(pos, x, 1.0)
+    return jnp.where(pos, jnp.exp(n * jnp.log(xs)), 0.0)
 
 
 def safe_sqrt(x):

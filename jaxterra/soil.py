@@ -19,7 +19,17 @@ n1           [-]                   slip-sinkage exponent slope, n(i) = n + n1 |i
                                    Ding et al. 2011, :mod:`jaxterra.slip_sinkage`)
 slip_sinkage [-]                   slip-sinkage coefficient a, sinkage ratio 1 + a |i|
                                    (optional; :mod:`jaxterra.slip_sinkage`), > -1
+pressure_sinkage                   the pressure-sinkage law object (default
+                                   :class:`jaxterra.laws.Bekker`); its own parameters
+                                   are leaves, fitted by name as
+                                   ``"pressure_sinkage.<field>"``
+shear                              the shear law object (default
+                                   :class:`jaxterra.laws.JanosiHanamoto`)
 ============ ===================== ====================================================
+
+Every contact model (rigid wheel, flexible tire, track, the vehicle's wheels) computes its
+normal stress with ``soil.pressure_sinkage`` and its shear stress with ``soil.shear`` (see
+:mod:`jaxterra.laws.base`), so a soil with another law runs on every running gear unchanged.
 
 Optional fields default to ``0.0``, which every law that needs them documents as "not given"
 (Reece with k_c' = k_phi' = 0 gives zero pressure; ``k_unload = 0`` means a rut that does not
@@ -37,7 +47,11 @@ from typing import Any
 import jax
 import numpy as np
 
+from ._checks import check_range, is_concrete
 from ._pytree import pytree_dataclass
+from .laws.base import PressureSinkageLaw, ShearLaw
+from .laws.pressure_sinkage import Bekker, bekker_modulus
+from .laws.shear import JanosiHanamoto
 
 __all__ = ["Soil", "LB_PER_IN2_TO_PA", "INCH", "POUND_FORCE", "is_concrete"]
 
@@ -47,68 +61,6 @@ INCH = 0.0254
 POUND_FORCE = 4.4482216152605
 #: one psi [Pa]
 LB_PER_IN2_TO_PA = POUND_FORCE / INCH**2
-
-
-def is_concrete(x: Any) -> bool:
-    """True if ``x`` is a concrete number or array (not a JAX tracer or a placeholder)."""
-    if isinstance(x, jax.core.Tracer):
-        return False
-    if isinstance(x, (int, float, np.ndarray, np.number)):
-        return True
-    if isinstance(x, jax.Array):
-        try:
-            np.asarray(x)
-        except Exception:  # pragma: no cover - abstract arrays
-            return False
-        return True
-    return False
-
-
-def _check_finite(name: str, value: Any) -> np.ndarray | None:
-    if not is_concrete(value):
-        return None
-    arr = np.asarray(value, dtype=float)
-    if not np.all(np.isfinite(arr)):
-        raise ValueError(f"Soil.{name} = {value!r} is not finite; it must be a finite number")
-    return arr
-
-
-def check_range(
-    owner: str,
-    name: str,
-    value: Any,
-    *,
-    lo: float | None = None,
-    hi: float | None = None,
-    lo_open: bool = False,
-    hi_open: bool = False,
-    unit: str = "",
-) -> None:
-    """Raise ``ValueError`` naming ``owner.name``, the value and the valid range.
-
-    Does nothing for traced values. NaN and inf are always refused.
-    """
-    if not is_concrete(value):
-        return
-    arr = np.asarray(value, dtype=float)
-    lo_s = "-inf" if lo is None else f"{lo:g}"
-    hi_s = "inf" if hi is None else f"{hi:g}"
-    left = "(" if lo_open or lo is None else "["
-    right = ")" if hi_open or hi is None else "]"
-    rng = f"{left}{lo_s}, {hi_s}{right}"
-    unit_s = f" {unit}" if unit else ""
-    if not np.all(np.isfinite(arr)):
-        raise ValueError(f"{owner}.{name} = {value!r} is not finite; valid range {rng}{unit_s}")
-    bad = np.zeros(arr.shape, dtype=bool)
-    if lo is not None:
-        bad |= (arr <= lo) if lo_open else (arr < lo)
-    if hi is not None:
-        bad |= (arr >= hi) if hi_open else (arr > hi)
-    if np.any(bad):
-        shown = arr[bad].ravel()[0] if arr.ndim else float(arr)
-        raise ValueError(
-            f"{owner}.{name} = {shown!r} is outside the valid range {rng}{unit_s}"
-        )
 
 
 @pytree_dataclass
@@ -129,6 +81,8 @@ class Soil:
     k_unload : unloading/reloading stiffness [N/m^3] (optional, default 0: no rebound)
     n1 : slip-sinkage exponent slope [-] (optional, default 0; n + n1 > 0)
     slip_sinkage : slip-sinkage coefficient [-] (optional, default 0; > -1)
+    pressure_sinkage : a :class:`jaxterra.laws.base.PressureSinkageLaw` (default Bekker)
+    shear : a :class:`jaxterra.laws.base.ShearLaw` (default Janosi-Hanamoto)
 
     Examples
     --------
@@ -147,8 +101,16 @@ class Soil:
     k_unload: Any = 0.0
     n1: Any = 0.0
     slip_sinkage: Any = 0.0
+    pressure_sinkage: Any = Bekker()
+    shear: Any = JanosiHanamoto()
 
     def __post_init__(self) -> None:
+        if not isinstance(self.pressure_sinkage, PressureSinkageLaw):
+            raise ValueError(f"Soil.pressure_sinkage = {self.pressure_sinkage!r} is not a "
+                             "pressure-sinkage law (a jaxterra.laws.base.PressureSinkageLaw)")
+        if not isinstance(self.shear, ShearLaw):
+            raise ValueError(f"Soil.shear = {self.shear!r} is not a shear law (a "
+                             "jaxterra.laws.base.ShearLaw)")
         check_range("Soil", "c", self.c, lo=0.0, unit="[Pa]")
         check_range("Soil", "phi", self.phi, lo=0.0, hi=math.pi / 2, hi_open=True,
                     unit="[rad] (0 to 90 deg, 90 excluded)")
@@ -173,7 +135,7 @@ class Soil:
 
     def modulus(self, width: Any) -> Any:
         """Bekker's combined modulus k = k_c/b + k_phi [N/m^(n+2)] for plate/wheel width b [m]."""
-        return self.k_c / width + self.k_phi
+        return bekker_modulus(width, self.k_c, self.k_phi)
 
     @property
     def phi_deg(self) -> Any:

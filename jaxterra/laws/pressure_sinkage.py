@@ -1,5 +1,12 @@
 """Pressure-sinkage laws [Pa] as functions of sinkage z [m].
 
+Two forms of each law: a plain function of explicit parameters (``bekker(z, width, k_c, k_phi,
+n)``, pvlib style) and a law object of the :class:`~jaxterra.laws.base.PressureSinkageLaw`
+interface (``Bekker()(soil, width, z, slip)``) that the contact models call; the object's
+``__call__`` is the function, so each law is written once. Law objects: :class:`Bekker` (the
+default of every :class:`jaxterra.Soil`), :class:`Reece`, :class:`SelaEhrlich`, :class:`Ding`
+(slip-dependent exponent) and :class:`SlipSinkageRatio` (slip-sinkage coefficient).
+
 All functions are pure, broadcast over their arguments, return 0 for z <= 0 and have finite
 values and gradients at z = 0 (see :mod:`jaxterra._math`).
 
@@ -15,12 +22,21 @@ References
 
 from __future__ import annotations
 
+import dataclasses
+
 import jax.numpy as jnp
 
-from .._math import safe_pow
+from .._math import pos_pow, safe_div
+from .base import PressureSinkageLaw, law
 
-__all__ = ["bekker", "bekker_sinkage", "reece", "sela_ehrlich", "unloading",
-           "wong_unloading_stiffness"]
+__all__ = ["bekker", "bekker_modulus", "bekker_sinkage", "reece", "sela_ehrlich", "unloading",
+           "wong_unloading_stiffness", "Bekker", "Reece", "SelaEhrlich", "Ding",
+           "SlipSinkageRatio"]
+
+
+def bekker_modulus(width, k_c, k_phi):
+    """Bekker's combined modulus k = k_c / b + k_phi [N/m^(n+2)] for a width b [m]."""
+    return k_c / width + k_phi
 
 
 def bekker(z, width, k_c, k_phi, n):
@@ -38,13 +54,12 @@ def bekker(z, width, k_c, k_phi, n):
     -------
     p : pressure [Pa]
     """
-    return (k_c / width + k_phi) * safe_pow(z, n)
+    return bekker_modulus(width, k_c, k_phi) * pos_pow(z, n)
 
 
 def bekker_sinkage(p, width, k_c, k_phi, n):
     """Inverse of :func:`bekker`: z = (p / k)^(1/n), eq. (4) of Chang & Baker (1973) [m]."""
-    k = k_c / width + k_phi
-    return safe_pow(p / k, 1.0 / n)
+    return pos_pow(p / bekker_modulus(width, k_c, k_phi), 1.0 / n)
 
 
 def reece(z, width, c, unit_weight, k_c_reece, k_phi_reece, n):
@@ -59,7 +74,7 @@ def reece(z, width, c, unit_weight, k_c_reece, k_phi_reece, n):
     k_c_reece, k_phi_reece : dimensionless moduli k_c', k_phi' [-]
     n : sinkage exponent [-]
     """
-    return (c * k_c_reece + unit_weight * width * k_phi_reece) * safe_pow(z / width, n)
+    return (c * k_c_reece + unit_weight * width * k_phi_reece) * pos_pow(z / width, n)
 
 
 def sela_ehrlich(z, hydraulic_radius, p0, p1, k0, k1, n, compaction=0.0):
@@ -82,7 +97,7 @@ def sela_ehrlich(z, hydraulic_radius, p0, p1, k0, k1, n, compaction=0.0):
     p0 : [Pa], p1 : [Pa m], k0 : [N/m^(n+2)], k1 : [N/m^(n+1)], n : [-], compaction : I [m]
     """
     inv_rh = 1.0 / hydraulic_radius
-    pressure = (p0 + p1 * inv_rh) + (k0 + k1 * inv_rh) * safe_pow(z + compaction, n)
+    pressure = (p0 + p1 * inv_rh) + (k0 + k1 * inv_rh) * pos_pow(z + compaction, n)
     return jnp.where(z > 0, pressure, 0.0)
 
 
@@ -112,3 +127,130 @@ def unloading(z, z_max, p_max, k_unload):
     elastic = p_max - k_unload * (z_max - z)
     rebounding = k_unload > 0
     return jnp.where(rebounding & (z > 0), jnp.maximum(elastic, 0.0), 0.0)
+
+
+# ----------------------------------------------------------------------------- law objects
+@law
+class Bekker(PressureSinkageLaw):
+    """Bekker's law p = (k_c/b + k_phi) z^n on the soil's k_c, k_phi, n (:func:`bekker`).
+
+    No parameters of its own; the default ``Soil.pressure_sinkage``. Closed-form inverse
+    z = (p/k)^(1/n) and work k z^(n+1) / (n+1).
+    """
+
+    def __call__(self, soil, width, sinkage, slip=0.0):
+        """p [Pa] at sinkage z [m] under a width b [m] (slip unused)."""
+        return bekker(sinkage, width, soil.k_c, soil.k_phi, soil.n)
+
+    def sinkage(self, soil, width, pressure, slip=0.0, **_):
+        """z = (p / k)^(1/n) [m]."""
+        return bekker_sinkage(pressure, width, soil.k_c, soil.k_phi, soil.n)
+
+    def work(self, soil, width, sinkage, slip=0.0):
+        """k z^(n+1) / (n+1) [N/m]."""
+        k = bekker_modulus(width, soil.k_c, soil.k_phi)
+        return k * pos_pow(sinkage, soil.n + 1.0) / (soil.n + 1.0)
+
+
+@law
+class Reece(PressureSinkageLaw):
+    """Reece's law p = (c k_c' + gamma b k_phi') (z/b)^n (:func:`reece`) on the soil's c,
+    ``k_c_reece``, ``k_phi_reece``, ``unit_weight`` and n. No parameters of its own."""
+
+    def __call__(self, soil, width, sinkage, slip=0.0):
+        """p [Pa] at sinkage z [m] under a width b [m] (slip unused)."""
+        return reece(sinkage, width, soil.c, soil.unit_weight, soil.k_c_reece, soil.k_phi_reece,
+                     soil.n)
+
+    def sinkage(self, soil, width, pressure, slip=0.0, **_):
+        """z = b (p / k')^(1/n), k' = c k_c' + gamma b k_phi' [m]."""
+        k = soil.c * soil.k_c_reece + soil.unit_weight * width * soil.k_phi_reece
+        return width * pos_pow(safe_div(pressure, k), 1.0 / soil.n)
+
+
+@law
+class SelaEhrlich(PressureSinkageLaw):
+    """The Sela-Ehrlich law (:func:`sela_ehrlich`) on a strip of width b (R_h = b/2), with the
+    soil's n.
+
+    Parameters
+    ----------
+    p0 : [Pa], p1 : [Pa m], k0 : [N/m^(n+2)], k1 : [N/m^(n+1)], compaction : I [m]
+        (see :func:`sela_ehrlich`; p0 = p1 = I = 0, k0 = k_phi, k1 = k_c/2 is Bekker's law)
+    """
+
+    p0: object = 0.0
+    p1: object = 0.0
+    k0: object = 0.0
+    k1: object = 0.0
+    compaction: object = 0.0
+
+    def __call__(self, soil, width, sinkage, slip=0.0):
+        """p [Pa] at sinkage z [m] under a strip of width b [m] (slip unused)."""
+        return sela_ehrlich(sinkage, 0.5 * width, self.p0, self.p1, self.k0, self.k1, soil.n,
+                            self.compaction)
+
+
+@law
+class Ding(PressureSinkageLaw):
+    """Bekker's law with a slip-dependent exponent n(i) = n + n1 |i| (Ding et al. 2011).
+
+    Ding et al. write it on Reece's dimensionless depth z/b; with the moduli at their plate
+    values this is p = [k b_ref^(-n1 |i|)] z^(n + n1 |i|), b_ref the gear width unless
+    ``reference_length`` is given (the result is then the same in any unit system). n1 = 0 is
+    :class:`Bekker`.
+
+    Parameters
+    ----------
+    n1 : slope of the exponent with slip magnitude [-]
+    reference_length : b_ref [m] (static; ``None``: the width b)
+    """
+
+    n1: object = 0.0
+    reference_length: object = dataclasses.field(default=None, metadata=dict(static=True))
+
+    def _parts(self, width, soil, slip):
+        b_ref = width if self.reference_length is None else self.reference_length
+        dn = self.n1 * jnp.abs(slip)
+        return soil.n + dn, jnp.exp(-dn * jnp.log(b_ref))
+
+    def __call__(self, soil, width, sinkage, slip=0.0):
+        """p [Pa] at sinkage z [m], width b [m] and slip i [-]."""
+        n, scale = self._parts(width, soil, slip)
+        return bekker(sinkage, width, soil.k_c * scale, soil.k_phi * scale, n)
+
+    def sinkage(self, soil, width, pressure, slip=0.0, **_):
+        """z = (p / k(i))^(1/n(i)) [m]."""
+        n, scale = self._parts(width, soil, slip)
+        return bekker_sinkage(pressure, width, soil.k_c * scale, soil.k_phi * scale, n)
+
+
+@law
+class SlipSinkageRatio(PressureSinkageLaw):
+    """Bekker's law under a slip-sinkage coefficient K_s(i) = 1 + a |i|: p = k (z / K_s)^n.
+
+    K_s is the ratio of the sinkage at slip i to the static sinkage at the same pressure (the
+    quantity Lyasko 2010 analyses), taken linear in the slip magnitude and realised, as Reece
+    (1965) makes the moduli depend on slip, by moduli k K_s^(-n): a plate sinks exactly K_s
+    times deeper than at zero slip. a = 0 is :class:`Bekker`.
+
+    Parameters
+    ----------
+    a : slip-sinkage coefficient [-], > -1
+    """
+
+    a: object = 0.0
+
+    def ratio(self, slip):
+        """K_s(i) = 1 + a |i| [-] (kept > 0)."""
+        ks = 1.0 + self.a * jnp.abs(slip)
+        return jnp.where(ks > 0, ks, 1.0)
+
+    def __call__(self, soil, width, sinkage, slip=0.0):
+        """p [Pa] at sinkage z [m], width b [m] and slip i [-]."""
+        scale = jnp.exp(-soil.n * jnp.log(self.ratio(slip)))
+        return bekker(sinkage, width, soil.k_c * scale, soil.k_phi * scale, soil.n)
+
+    def sinkage(self, soil, width, pressure, slip=0.0, **_):
+        """z = K_s (p / k)^(1/n) [m]."""
+        return self.ratio(slip) * bekker_sinkage(pressure, width, soil.k_c, soil.k_phi, soil.n)

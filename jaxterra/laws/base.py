@@ -1,0 +1,120 @@
+"""The two law interfaces every contact model calls: :class:`PressureSinkageLaw`, :class:`ShearLaw`.
+
+A law is a small frozen pytree (a dataclass registered with :func:`law`) whose fields are the
+law's *own* parameters; the parameters every soil has (c, phi, k_c, k_phi, n, K) are read from
+the :class:`jaxterra.Soil` passed to each call. A soil carries its laws
+(``Soil.pressure_sinkage``, ``Soil.shear``), so a law reaches every running gear, the vehicle,
+the sweep and the fit without any other registration, and its fields are leaves: they ``vmap``,
+differentiate, and are fitted by name (``"pressure_sinkage.<field>"``).
+
+Calls (all broadcast over their arguments; ``slip`` is the running gear's slip i [-]):
+
+=========================================== ===========================================
+``psl(soil, width, sinkage, slip)``          normal pressure p [Pa] at sinkage z [m]
+``psl.sinkage(soil, width, pressure, slip)`` its inverse z(p) [m]
+``psl.work(soil, width, sinkage, slip)``     integral of p dz from 0 to z [N/m]
+``shear(soil, sigma, j)``                    shear stress tau [Pa] at normal stress sigma
+                                             [Pa] and shear displacement j [m]
+``shear.mean(soil, sigma, j_max)``           mean of tau over j in [0, j_max] [Pa]
+=========================================== ===========================================
+
+A new law subclasses one of the two classes and implements ``__call__`` only; the inverse, the
+work and the mean have generic numerical defaults (a safeguarded Newton solve on log z, a
+Gauss-Legendre rule), which a law with closed forms overrides.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import jax
+import jax.numpy as jnp
+import numpy as np
+
+from .._pytree import pytree_dataclass
+
+__all__ = ["PressureSinkageLaw", "ShearLaw", "law", "law_parameters"]
+
+# 16-point Gauss-Legendre rule on [0, 1] for the generic work and mean integrals
+_GL_X, _GL_W = np.polynomial.legendre.leggauss(16)
+_GL_X = tuple(0.5 * (_GL_X + 1.0))
+_GL_W = tuple(0.5 * _GL_W)
+
+
+def law(cls):
+    """Class decorator: a frozen dataclass registered as a pytree (fields are leaves)."""
+    return pytree_dataclass(dataclasses.dataclass(frozen=True)(cls))
+
+
+def law_parameters(obj) -> tuple[str, ...]:
+    """The names of a law's own parameters (its dataclass fields)."""
+    return tuple(f.name for f in dataclasses.fields(obj)) if dataclasses.is_dataclass(obj) else ()
+
+
+def _gauss(f, upper):
+    """Integral of f over [0, upper] by a 16-point Gauss-Legendre rule (nodes on a new axis)."""
+    upper = jnp.asarray(upper)
+    total = 0.0
+    for x, w in zip(_GL_X, _GL_W):
+        total = total + w * f(x * upper)
+    return total * upper
+
+
+class PressureSinkageLaw:
+    """Normal pressure under a flat or curved loading area as a function of sinkage.
+
+    Subclasses implement ``__call__(soil, width, sinkage, slip=0.0) -> p [Pa]``: pure,
+    broadcasting, p = 0 for z <= 0, increasing in z, finite gradients at z = 0.
+    """
+
+    def __call__(self, soil, width, sinkage, slip=0.0):  # pragma: no cover - abstract
+        raise NotImplementedError(f"{type(self).__name__} must implement __call__")
+
+    def sinkage(self, soil, width, pressure, slip=0.0, *, steps: int = 40):
+        """Sinkage z [m] at which the law reaches ``pressure`` [Pa] (0 for pressure <= 0).
+
+        Generic inverse: bisection on log z over [1e-9 m, 1e3 m] (``steps`` halvings, 40 give
+        a relative accuracy near 1e-5 in z, well below any measurement); laws with a closed
+        form override it.
+        """
+        pressure = jnp.asarray(pressure)
+        shape = jnp.broadcast_shapes(jnp.shape(pressure), jnp.shape(width), jnp.shape(slip),
+                                     *[jnp.shape(x) for x in jax.tree_util.tree_leaves(soil)])
+        dtype = jnp.result_type(pressure, float)
+        lo = jnp.full(shape, jnp.log(1e-9), dtype)
+        hi = jnp.full(shape, jnp.log(1e3), dtype)
+
+        def body(_, bracket):
+            lo, hi = bracket
+            mid = 0.5 * (lo + hi)
+            above = self(soil, width, jnp.exp(mid), slip) > pressure
+            return jnp.where(above, lo, mid), jnp.where(above, mid, hi)
+
+        lo, hi = jax.lax.fori_loop(0, steps, body, (lo, hi))
+        return jnp.where(pressure > 0, jnp.exp(0.5 * (lo + hi)), 0.0)
+
+    def work(self, soil, width, sinkage, slip=0.0):
+        """Work of compaction per unit area, the integral of p dz from 0 to z [N/m] (J/m^2)."""
+        z = jnp.maximum(jnp.asarray(sinkage), 0.0)
+        return _gauss(lambda zz: self(soil, width, zz, slip), z)
+
+
+class ShearLaw:
+    """Shear stress as a function of normal stress and shear displacement.
+
+    Subclasses implement ``__call__(soil, sigma, j) -> tau [Pa]``: pure, broadcasting, odd in
+    j (a negative displacement, as under a braked wheel, gives a negative stress), finite
+    gradients at j = 0.
+    """
+
+    def __call__(self, soil, sigma, j):  # pragma: no cover - abstract
+        raise NotImplementedError(f"{type(self).__name__} must implement __call__")
+
+    def mean(self, soil, sigma, j_max):
+        """Mean shear stress over displacements 0..j_max [Pa] (uniform sigma, j linear in x,
+        as along a track: thrust = area * mean). Odd in j_max; 0 at j_max = 0."""
+        j_max = jnp.asarray(j_max)
+        small = jnp.abs(j_max) < 1e-30
+        js = jnp.where(small, 1.0, j_max)
+        mean = _gauss(lambda j: self(soil, sigma, j), js) / js
+        return jnp.where(small, 0.0, mean)
