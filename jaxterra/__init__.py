@@ -16,19 +16,22 @@ from .gear import FlexibleTire as FlexibleTire
 from .gear import RigidWheel as RigidWheel
 from .steady import performance_curve as performance_curve
 from .steady import steady_state as steady_state
-from .wheel import WongReece as WongReece
-from .wheel import wheel_forces as wheel_forces
-from .wheel import wong_reece_stresses as wong_reece_stresses
-# tracks, instruments, empirical equations, seed cases
+from . import contact as contact
+from .contact import ContactModel as ContactModel
+from .contact.wong_reece import WongReece as WongReece
+from .contact.wong_reece import wheel_forces as wheel_forces
+from .contact.wong_reece import wong_reece_stresses as wong_reece_stresses
+# tracks, instruments, empirical equations, seed-paper reproductions
 from . import cases as cases
 from . import chang_baker as chang_baker
+from . import seeds as seeds
 from . import empirical as empirical
 from . import instruments as instruments
-from .track import Track as Track
-from .track import track_steady_state as track_steady_state
+from .gear import Track as Track
+from .contact.track import track_steady_state as track_steady_state
 # planar vehicle dynamics
 from . import vehicle as vehicle
-from .miszklevitz import Miszklevitz as Miszklevitz
+from .contact.miszklevitz import Miszklevitz as Miszklevitz
 from .vehicle import Terrain as Terrain
 from .vehicle import Trajectory as Trajectory
 from .vehicle import Vehicle as Vehicle

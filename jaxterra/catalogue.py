@@ -35,12 +35,10 @@ References
 from __future__ import annotations
 
 import copy
-import csv
-import io
 import math
-from importlib import resources
 from typing import Any
 
+from ._tables import read_table
 from .soil import Soil
 
 __all__ = ["SOIL_PARAMETERS", "names", "entry", "soil", "table"]
@@ -130,12 +128,6 @@ _YOLO = {
 }
 
 
-def _read_csv(filename: str) -> list[dict[str, str]]:
-    text = resources.files("jaxterra").joinpath("data", filename).read_text(encoding="utf-8")
-    lines = [line for line in io.StringIO(text) if not line.lstrip().startswith("#")]
-    return list(csv.DictReader(lines))
-
-
 def _build() -> dict[str, dict[str, Any]]:
     table: dict[str, dict[str, Any]] = {}
     for name, (desc, origin, moist, n, k_c, k_phi, c, phi_deg, extra) in _WONG_ROWS.items():
@@ -153,7 +145,7 @@ def _build() -> dict[str, dict[str, Any]]:
             "notes": _WONG_NOTE + extra,
         }
 
-    for row in _read_csv("chang_baker1973_detroit_loam_soils.csv"):
+    for row in read_table("chang_baker1973_detroit_loam_soils.csv"):
         cond, device = row["condition"], row["device"]
         # K is not in Table 1; a placeholder K_in = 1 lets Soil.from_imperial convert the
         # other fields, and K is then recorded as unpublished.
@@ -187,7 +179,7 @@ def _build() -> dict[str, dict[str, Any]]:
             "notes": note,
         }
 
-    rows = {r["soil"]: r for r in _read_csv("upadhyaya1993_soils.csv")}
+    rows = {r["soil"]: r for r in read_table("upadhyaya1993_soils.csv")}
     for name, (key, desc, k2_factor) in _YOLO.items():
         r = rows[key]
         table[name] = {

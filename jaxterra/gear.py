@@ -1,4 +1,4 @@
-"""Running-gear pytrees for wheels: :class:`RigidWheel` and :class:`FlexibleTire`.
+"""Running-gear pytrees: :class:`RigidWheel`, :class:`FlexibleTire` and :class:`Track`.
 
 Both are frozen dataclasses registered as JAX pytrees, so they can be ``vmap``-ed over (a batch
 of wheel sizes) and differentiated (``grad`` with respect to radius or width). Concrete values are
@@ -17,9 +17,9 @@ import dataclasses
 from typing import Any
 
 from ._pytree import pytree_dataclass
-from .soil import check_range
+from ._checks import check_range
 
-__all__ = ["RigidWheel", "FlexibleTire"]
+__all__ = ["RigidWheel", "FlexibleTire", "Track"]
 
 
 @pytree_dataclass
@@ -80,5 +80,39 @@ class FlexibleTire:
         return self.inflation_pressure + self.carcass_pressure
 
     def replace(self, **changes: Any) -> FlexibleTire:
+        """A copy with some fields changed (validated like the constructor)."""
+        return dataclasses.replace(self, **changes)
+
+
+@pytree_dataclass
+@dataclasses.dataclass(frozen=True)
+class Track:
+    """A rigid track (or any flat, uniformly loaded traction element) on level soil.
+
+    Parameters
+    ----------
+    length : contact length L [m], > 0
+    width : track width b [m], > 0 (the smaller plate dimension in Bekker's k_c/b)
+    sprocket_radius : pitch radius of the driving sprocket [m], >= 0; the sprocket torque is
+        H times this radius. 0 means "not given" and reports a zero torque.
+    bulldozing : static; include the bulldozing resistance Rb of the track front (default True)
+    """
+
+    length: Any
+    width: Any
+    sprocket_radius: Any = 0.0
+    bulldozing: bool = dataclasses.field(default=True, metadata=dict(static=True))
+
+    def __post_init__(self) -> None:
+        check_range("Track", "length", self.length, lo=0.0, lo_open=True, unit="[m]")
+        check_range("Track", "width", self.width, lo=0.0, lo_open=True, unit="[m]")
+        check_range("Track", "sprocket_radius", self.sprocket_radius, lo=0.0, unit="[m]")
+
+    @property
+    def area(self):
+        """Contact area A = b L [m^2]."""
+        return self.length * self.width
+
+    def replace(self, **changes: Any) -> Track:
         """A copy with some fields changed (validated like the constructor)."""
         return dataclasses.replace(self, **changes)

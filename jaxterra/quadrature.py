@@ -96,18 +96,24 @@ class Rule:
         """Weights (summing to 1) as a constant array."""
         return jnp.asarray(np.asarray(self.weights), dtype=dtype)
 
-    def points(self, a, b):
-        """Nodes and weights mapped to [a, b].
+    def points(self, a, b, *, leading: bool = False):
+        """Nodes and weights mapped to [a, b]: the package's one mapping of a rule onto a patch.
 
         ``a`` and ``b`` may be traced and may have any (broadcast-compatible) shape S; the result
-        has shape S + (size,) for both nodes and weights, and ``sum(w * f(x), -1)`` approximates
-        the integral over [a, b] (negative when b < a).
+        has shape S + (size,) for both nodes and weights (``leading=True``: (size,) + S, the
+        layout of the contact-patch integrals, where per-point arrays broadcast unchanged), and
+        ``sum(w * f(x), axis)`` approximates the integral over [a, b] (negative when b < a).
         """
         a = jnp.asarray(a)
         b = jnp.asarray(b)
         dtype = jnp.result_type(a, b, float)
         t = self.node_array(dtype)
         w = self.weight_array(dtype)
+        if leading:
+            shape = (self.size,) + (1,) * jnp.ndim(a - b)
+            t, w = t.reshape(shape), w.reshape(shape)
+            h = b - a
+            return a + h * t, h * w
         a_ = a[..., None]
         h = (b - a)[..., None]
         return a_ + h * t, h * w

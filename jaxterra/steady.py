@@ -46,14 +46,15 @@ import functools
 
 import jax
 import jax.numpy as jnp
+import numpy as np
 
 from . import status as _status
+from ._checks import check_range
 from ._math import safe_div, safe_pow
-from .gear import FlexibleTire, RigidWheel
+from .contact import ContactModel, default_model
+from .contact.wong_reece import rut_floor
 from .operating_point import OperatingPoint
 from .quadrature import DEFAULT_PATCH_RULE, Rule
-from .soil import check_range
-from .wheel import WongReece, rut_floor
 
 __all__ = ["steady_state", "performance_curve", "DEFAULT_NEWTON_STEPS", "bekker_wheel_sinkage"]
 
@@ -108,6 +109,25 @@ def _all_finite(*trees):
         for x in jax.tree_util.tree_leaves(t):
             ok = ok & jnp.isfinite(x)
     return ok
+
+
+def _is_array(x):
+    return isinstance(x, (jax.Array, np.ndarray, np.generic)) or isinstance(x, jax.core.Tracer)
+
+
+def _partition(model):
+    """(dynamic, static): the model's array leaves (traced: they vmap and differentiate) and
+    a hashable rest (tree structure and Python-number leaves: compile-time constants)."""
+    leaves, treedef = jax.tree_util.tree_flatten(model)
+    dynamic = tuple(x for x in leaves if _is_array(x))
+    static = tuple(None if _is_array(x) else x for x in leaves)
+    return dynamic, (treedef, static)
+
+
+def _combine(dynamic, static):
+    treedef, leaves = static
+    it = iter(dynamic)
+    return jax.tree_util.tree_unflatten(treedef, [next(it) if x is None else x for x in leaves])
 
 
 def _log_force_gap(force, floor, log_load, load):
@@ -169,19 +189,21 @@ def _iterate(soil, gear, load, slip, previous_sinkage, distribution, rule, steps
     return floor + jnp.exp(carry[2])
 
 
-@functools.partial(jax.custom_jvp, nondiff_argnums=(5, 6, 7, 8))
-def _sinkage(soil, gear, load, slip, previous_sinkage, distribution, rule, steps, method):
-    """Equilibrium sinkage z* with W(z*) = load; derivatives by the implicit function theorem."""
-    return _iterate(soil, gear, load, slip, previous_sinkage, distribution, rule, steps, method)
+@functools.partial(jax.custom_jvp, nondiff_argnums=(6, 7, 8, 9))
+def _sinkage(soil, gear, load, slip, previous_sinkage, dynamic, static, rule, steps, method):
+    """Equilibrium sinkage z* with W(z*) = load; derivatives by the implicit function theorem
+    (also with respect to the model's array-valued parameters, ``dynamic``)."""
+    return _iterate(soil, gear, load, slip, previous_sinkage, _combine(dynamic, static), rule,
+                    steps, method)
 
 
 @_sinkage.defjvp
-def _sinkage_jvp(distribution, rule, steps, method, primals, tangents):
-    soil, gear, load, slip, previous_sinkage = primals
-    z = _sinkage(soil, gear, load, slip, previous_sinkage, distribution, rule, steps, method)
+def _sinkage_jvp(static, rule, steps, method, primals, tangents):
+    z = _sinkage(*primals, static, rule, steps, method)
 
-    def residual(z_, soil_, gear_, load_, slip_, prev_):
-        return _vertical_force_fn(distribution, soil_, gear_, slip_, rule, prev_)(z_) - load_
+    def residual(z_, soil_, gear_, load_, slip_, prev_, dyn_):
+        model = _combine(dyn_, static)
+        return _vertical_force_fn(model, soil_, gear_, slip_, rule, prev_)(z_) - load_
 
     _, w_z = jax.jvp(lambda z_: residual(z_, *primals), (z,), (jnp.ones_like(z),))
     _, r_dot = jax.jvp(lambda *a: residual(z, *a), primals, tangents)
@@ -190,9 +212,10 @@ def _sinkage_jvp(distribution, rule, steps, method, primals, tangents):
     return z, z_dot
 
 
-def _solve(soil, gear, load, slip, previous_sinkage, rtol, distribution, rule, newton_steps,
+def _solve(soil, gear, load, slip, previous_sinkage, rtol, dynamic, static, rule, newton_steps,
            method="secant"):
     """The traced steady-state computation (no validation)."""
+    distribution = _combine(dynamic, static)
     shape = _leaves_shape(soil, gear, load, slip, previous_sinkage)
     dtype = jnp.result_type(*jax.tree_util.tree_leaves((soil, gear, load, slip)), float)
     load = jnp.asarray(load, dtype)
@@ -204,15 +227,18 @@ def _solve(soil, gear, load, slip, previous_sinkage, rtol, distribution, rule, n
     load_s = jnp.where(valid & in_contact, load, 1.0)
     slip_s = jnp.where(valid, slip, 0.0)
 
-    z = _sinkage(soil, gear, load_s, slip_s, previous_sinkage, distribution, rule, newton_steps,
-                 method)
+    z = _sinkage(soil, gear, load_s, slip_s, previous_sinkage, dynamic, static, rule,
+                 newton_steps, method)
     forces = distribution.forces(soil, gear, z, slip_s, rule,
                                  **({} if previous_sinkage is None
                                     else {"previous_sinkage": previous_sinkage}))
     resid = jax.lax.stop_gradient(forces.vertical_force - load_s)
     converged = jnp.abs(resid) <= rtol * load_s
-    rut = getattr(distribution, "rut_depth", None)
-    sinkage = rut(soil, gear, z) if rut is not None else z
+    if isinstance(distribution, ContactModel):
+        sinkage = distribution.rut_depth(soil, gear, z, slip_s)
+    else:
+        rut = getattr(distribution, "rut_depth", None)
+        sinkage = rut(soil, gear, z) if rut is not None else z
 
     dp, torque, thrust = forces.drawbar_pull, forces.torque, forces.thrust
     t_pos = torque > 0
@@ -240,21 +266,21 @@ def _solve(soil, gear, load, slip, previous_sinkage, rtol, distribution, rule, n
     )
 
 
-_STATIC = ("distribution", "rule", "newton_steps", "method")
+_STATIC = ("static", "rule", "newton_steps", "method")
 
 
 @functools.partial(jax.jit, static_argnames=_STATIC)
-def _steady_jit(soil, gear, load, slip, previous_sinkage, rtol, *, distribution, rule,
+def _steady_jit(soil, gear, load, slip, previous_sinkage, rtol, dynamic, *, static, rule,
                 newton_steps, method):
-    return _solve(soil, gear, load, slip, previous_sinkage, rtol, distribution, rule,
+    return _solve(soil, gear, load, slip, previous_sinkage, rtol, dynamic, static, rule,
                   newton_steps, method)
 
 
 @functools.partial(jax.jit, static_argnames=_STATIC)
-def _curve_jit(soil, gear, load, slips, previous_sinkage, rtol, *, distribution, rule,
+def _curve_jit(soil, gear, load, slips, previous_sinkage, rtol, dynamic, *, static, rule,
                newton_steps, method):
     def one(s):
-        return _solve(soil, gear, load, s, previous_sinkage, rtol, distribution, rule,
+        return _solve(soil, gear, load, s, previous_sinkage, rtol, dynamic, static, rule,
                       newton_steps, method)
     return jax.vmap(one, out_axes=-1)(jnp.asarray(slips))
 
@@ -265,20 +291,15 @@ def _floats(tree):
         lambda x: float(x) if isinstance(x, int) and not isinstance(x, bool) else x, tree)
 
 
-def _track_module():
-    try:
-        from . import track
-    except ModuleNotFoundError as exc:  # the tracked gear is optional
-        if exc.name != "jaxterra.track":
-            raise
-        return None
-    return track
-
-
-def _is_track(gear):
-    track = _track_module()
-    cls = getattr(track, "Track", None) if track is not None else None
-    return cls is not None and isinstance(gear, cls)
+def _model(gear, distribution):
+    """The contact model to use: ``distribution``, or the gear's default."""
+    model = default_model(gear) if distribution is None else distribution
+    if not getattr(model, "closed_form", False):
+        for name in ("radius", "width"):
+            if not hasattr(gear, name):
+                raise ValueError(f"steady_state gear = {type(gear).__name__} has no {name}; the "
+                                 f"sinkage solve of {type(model).__name__} needs a wheel")
+    return model
 
 
 def _method(method):
@@ -294,21 +315,24 @@ def _validate(load, slip, previous_sinkage):
         check_range("steady_state", "previous_sinkage", previous_sinkage, lo=0.0, unit="[m]")
 
 
-def steady_state(soil, gear, load, slip, *, distribution=WongReece(),
+def steady_state(soil, gear, load, slip, *, distribution=None,
                  rule: Rule = DEFAULT_PATCH_RULE, newton_steps: int = DEFAULT_NEWTON_STEPS,
                  method: str = "secant", previous_sinkage=None,
                  rtol=DEFAULT_RTOL) -> OperatingPoint:
-    """Steady-state operating point of a wheel, tire (or track) at a given load and slip.
+    """Steady-state operating point of a wheel, tire or track at a given load and slip.
 
     Parameters
     ----------
-    soil : :class:`jaxterra.Soil` (arrays broadcast: a batch of soils gives a batch of points)
-    gear : :class:`jaxterra.RigidWheel`, :class:`jaxterra.FlexibleTire`, or a
-        ``jaxterra.track.Track`` (dispatched to ``jaxterra.track.track_steady_state``)
+    soil : :class:`jaxterra.Soil` (arrays broadcast: a batch of soils gives a batch of points);
+        its laws (``soil.pressure_sinkage``, ``soil.shear``) drive every contact model
+    gear : :class:`jaxterra.RigidWheel`, :class:`jaxterra.FlexibleTire`, :class:`jaxterra.Track`
+        or any gear a given ``distribution`` handles
     load : W, vertical load on the wheel [N], > 0
     slip : i [-], in [-1, 1], positive when driving
-    distribution : static stress distribution with ``forces(soil, gear, sinkage, slip, rule)``
-        (default :class:`jaxterra.WongReece`; ``jaxterra.miszklevitz.Miszklevitz`` also works)
+    distribution : the contact model, a :class:`jaxterra.contact.ContactModel` (``None``, the
+        default: the gear's default from :data:`jaxterra.contact.DEFAULT_MODELS`: Wong-Reece
+        for wheels and tires, the track equations for a track). Its array-valued fields are
+        traced (they vmap and differentiate); Python numbers are compile-time constants.
     rule : static quadrature rule applied on each piece of the contact patch
     newton_steps : fixed number of safeguarded (quasi-)Newton steps, each one evaluation of
         the vertical force (static, >= 1)
@@ -330,18 +354,17 @@ def steady_state(soil, gear, load, slip, *, distribution=WongReece(),
     ValueError
         for concrete load <= 0 or not finite, or slip outside [-1, 1].
     """
-    if _is_track(gear):
-        return _track_module().track_steady_state(soil, gear, load, slip)
-    if not isinstance(gear, (RigidWheel, FlexibleTire)):
-        raise ValueError(f"steady_state gear = {type(gear).__name__} is not a RigidWheel, "
-                         "FlexibleTire or Track")
+    model = _model(gear, distribution)
+    if getattr(model, "closed_form", False):
+        return model.steady_state(soil, gear, load, slip)
     _validate(load, slip, previous_sinkage)
+    dynamic, static = _partition(model)
     return _steady_jit(_floats(soil), _floats(gear), _floats(load), _floats(slip),
-                       _floats(previous_sinkage), rtol, distribution=distribution, rule=rule,
+                       _floats(previous_sinkage), rtol, dynamic, static=static, rule=rule,
                        newton_steps=newton_steps, method=_method(method))
 
 
-def performance_curve(soil, gear, load, slips, *, distribution=WongReece(),
+def performance_curve(soil, gear, load, slips, *, distribution=None,
                       rule: Rule = DEFAULT_PATCH_RULE, newton_steps: int = DEFAULT_NEWTON_STEPS,
                       method: str = "secant", previous_sinkage=None,
                       rtol=DEFAULT_RTOL) -> OperatingPoint:
@@ -355,11 +378,11 @@ def performance_curve(soil, gear, load, slips, *, distribution=WongReece(),
     if jnp.ndim(slips) != 1:
         raise ValueError(f"performance_curve slips must be a 1-D array; got shape "
                          f"{jnp.shape(slips)}")
-    if _is_track(gear):
-        track = _track_module()
-        return jax.vmap(lambda s: track.track_steady_state(soil, gear, load, s),
-                        out_axes=-1)(slips)
+    model = _model(gear, distribution)
+    if getattr(model, "closed_form", False):
+        return jax.vmap(lambda s: model.steady_state(soil, gear, load, s), out_axes=-1)(slips)
     _validate(load, slips, previous_sinkage)
+    dynamic, static = _partition(model)
     return _curve_jit(_floats(soil), _floats(gear), _floats(load), slips,
-                      _floats(previous_sinkage), rtol, distribution=distribution, rule=rule,
+                      _floats(previous_sinkage), rtol, dynamic, static=static, rule=rule,
                       newton_steps=newton_steps, method=_method(method))

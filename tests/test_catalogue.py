@@ -157,3 +157,19 @@ def test_pressure_sinkage_figure_draws_bekker_curves():
     np.testing.assert_allclose(p_kpa, expected, rtol=1e-5)
     with pytest.raises(ValueError, match="width"):
         pressure_sinkage(width=0.0)
+
+
+def test_packaged_tables_read_by_one_reader():
+    from jaxterra._tables import read_table
+    from jaxterra.seeds import miszklevitz
+
+    rows = read_table("upadhyaya1993_soils.csv")  # comment lines skipped, values as strings
+    assert [r["soil"] for r in rows] == ["dry_firm", "dry_tilled", "moist_tilled"]
+    assert rows[1]["cone_index_kPa"] == "" and rows[0]["k1_kPa"] == "-348.4"
+    with pytest.raises(FileNotFoundError, match="jaxterra/data/no_such_table.csv"):
+        read_table("no_such_table.csv")
+    v = miszklevitz.validation_tables()
+    assert set(miszklevitz.VALIDATION_CASES) < set(v) and v["time_s"][0] == 0.0
+    np.testing.assert_array_equal(v["v_kphi40"], v["v_slope15"])  # the shared column
+    q = miszklevitz.quadrature_table()
+    assert np.isnan(q["area_trapezoid"][5]) and np.all(q["gamma2_deg"] == -110.0)

@@ -10,7 +10,7 @@ import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 
 from jaxterra import steady_state  # noqa: E402
-from jaxterra.fit import upadhyaya_study, upadhyaya_tests  # noqa: E402
+from jaxterra.seeds.upadhyaya import upadhyaya_study, upadhyaya_tests  # noqa: E402
 
 SELECT = (3, 12, 24)  # tests 4 (moist tilled), 13 (dry tilled), 25 (dry firm)
 SLIPS = np.arange(0.0, 61.0, 10.0)
@@ -71,7 +71,7 @@ def test_six_free_fit_is_at_least_as_good_and_flags_what_dp_cannot_determine(stu
 
 
 def test_m113_curves_fit_and_c_phi_flagged_at_one_load():
-    from jaxterra.fit import m113_study
+    from jaxterra.seeds.chang_baker import m113_study
     rows = m113_study()
     assert len(rows) == 6
     for d in rows:

@@ -362,13 +362,25 @@ def test_any_distribution_with_forces_method():
     np.testing.assert_allclose(float(g), -2 / 3 * z / k, rtol=1e-6)
 
 
-def test_track_dispatch(monkeypatch):
-    track = pytest.importorskip("jaxterra.track")
-    if not hasattr(track, "Track"):
-        pytest.skip("jaxterra.track.Track not available")
-    gear = object.__new__(track.Track)
-    monkeypatch.setattr(track, "track_steady_state", lambda *a: ("track", a[2], a[3]))
-    assert steady_state(Soil(1e3, 0.5, 5e3, 8e5, 1.0, 0.02), gear, 1e4, 0.1) == ("track", 1e4, 0.1)
+def test_track_dispatch_through_the_contact_interface():
+    from jaxterra.contact import ContactModel, TrackModel, default_model
+    soil = Soil(1e3, 0.5, 5e3, 8e5, 1.0, 0.02)
+    track = jaxterra.Track(length=3.0, width=0.5, sprocket_radius=0.3)
+    assert isinstance(default_model(track), TrackModel)
+    op = steady_state(soil, track, 1e4, 0.1)
+    ref = jaxterra.track_steady_state(soil, track, 1e4, 0.1)
+    assert float(op.drawbar_pull) == float(ref.drawbar_pull) != 0.0
+
+    class Doubled(ContactModel):  # any closed-form model is dispatched the same way
+        closed_form = True
+
+        def steady_state(self, soil, gear, load, slip, **options):
+            return TrackModel().steady_state(soil, gear, 2 * load, slip)
+
+    op2 = steady_state(soil, track, 1e4, 0.1, distribution=Doubled())
+    assert float(op2.load) == 2e4
+    with pytest.raises(ValueError, match="no default contact model"):
+        steady_state(soil, object(), 1e4, 0.1)
 
 
 def test_public_names():

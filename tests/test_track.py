@@ -145,7 +145,7 @@ def test_validation_and_status():
 
 def test_float32_inputs_stay_float32_and_finite():
     f32 = jnp.float32
-    soil = Soil(**{k: f32(v) for k, v in vars(SOIL).items()})
+    soil = jax.tree_util.tree_map(f32, SOIL)
     track = Track(length=f32(2.7), width=f32(0.38), sprocket_radius=f32(0.25))
     slips = jnp.array([0.0, 1e-6, 1e-3, 0.2, 1.0], dtype=f32)
     op = track_steady_state(soil, track, f32(LOAD), slips)
@@ -161,6 +161,11 @@ def _fd(f, x, h):
     return (f(x + h) - f(x - h)) / (2 * h)
 
 
+def _numbers(soil):
+    """The numeric fields of a soil (its law objects left at their defaults)."""
+    return {k: v for k, v in vars(soil).items() if k not in ("pressure_sinkage", "shear")}
+
+
 @pytest.mark.parametrize("slip", [0.0, 0.05, 0.6])
 def test_gradients_match_finite_differences(slip):
     # gradients w.r.t. plain dicts of fields: a Soil/Track pytree of cotangents would be
@@ -173,10 +178,10 @@ def test_gradients_match_finite_differences(slip):
     dp_jit = jax.jit(dp_fields)
 
     def dp(soil, track, load, s):
-        return dp_jit(vars(soil), {k: v for k, v in vars(track).items() if k != "bulldozing"},
+        return dp_jit(_numbers(soil), {k: v for k, v in vars(track).items() if k != "bulldozing"},
                       load, s)
 
-    soil_f = {k: jnp.asarray(v) for k, v in vars(SOIL).items()}
+    soil_f = {k: jnp.asarray(v) for k, v in _numbers(SOIL).items()}
     track_f = {k: jnp.asarray(v) for k, v in vars(TRACK).items() if k != "bulldozing"}
     g_soil, g_track, g_load, g_slip = jax.grad(dp_fields, argnums=(0, 1, 2, 3))(
         soil_f, track_f, LOAD, slip)

@@ -139,15 +139,18 @@ def test_gradients_finite_at_and_near_zero_sinkage():
     assert float(g) == 0.0
 
 
-def test_wong_reece_is_static_and_validated():
+def test_wong_reece_is_hashable_validated_and_a_pytree():
     assert hash(WongReece()) == hash(WongReece(0.43, 0.32, 0.0))
     assert WongReece() != WongReece(c1=0.4)
     with pytest.raises(ValueError, match="WongReece.exit_angle"):
         WongReece(exit_angle=0.1)
     with pytest.raises(ValueError, match="WongReece.c1"):
         WongReece(c1=1.5)
-    with pytest.raises(ValueError, match="static"):
-        WongReece(c1=jnp.asarray(0.4))
+    with pytest.raises(ValueError, match="WongReece.c3"):
+        WongReece(c3=-0.1)
+    # coefficients are leaves (traced when they are arrays), split_reversal is static
+    leaves, treedef = jax.tree_util.tree_flatten(WongReece(c1=jnp.asarray(0.4)))
+    assert len(leaves) == 5 and treedef == jax.tree_util.tree_structure(WongReece())
 
 
 def test_batched_forces_broadcast():

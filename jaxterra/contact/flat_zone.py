@@ -1,11 +1,10 @@
 """The flexible tire under the Wong-Reece stress distribution.
 
 A pneumatic tire cannot press on the soil harder than its limit pressure P' = Pi + Pc (inflation
-plus carcass pressure). Following Miszklevitz (1973) [1], eqs. (58)-(69) (read in
-``READING.md``), the tire is first placed as a rigid rim at its "theoretical" sinkage z_TH (the
-axle sits r - z_TH above the undisturbed surface). Where the rigid-wheel normal stress would
+plus carcass pressure). Following Miszklevitz (1973) [1], eqs. (58)-(69), the tire is first
+placed as a rigid rim at its "theoretical" sinkage z_TH (the axle sits r - z_TH above the undisturbed surface). Where the rigid-wheel normal stress would
 exceed P' the tire flattens: that *flat zone* carries the uniform pressure P', and outside it the
-rigid-wheel stresses hold. The soil under the flat zone sinks only as far as Bekker's law allows
+rigid-wheel stresses hold. The soil under the flat zone sinks only as far as the soil's law allows
 under P',
 
     z_P = (P' / k)^(1/n),   k = k_c / b + k_phi,                      (Bekker, eq. 1 of [2])
@@ -40,29 +39,29 @@ from __future__ import annotations
 
 import jax.numpy as jnp
 
-from ._math import safe_pow
-from .gear import FlexibleTire
+from ..gear import FlexibleTire
 
 __all__ = ["flat_zone_sinkage", "rut_depth", "deflection", "flat_zone_front_angle"]
 
 
-def flat_zone_sinkage(soil, tire: FlexibleTire):
-    """z_P = (P'/k)^(1/n), the soil sinkage under the flat zone of a tire [m].
+def flat_zone_sinkage(soil, tire: FlexibleTire, slip=0.0):
+    """z_P, the soil sinkage under the flat zone of a tire [m]: the inverse of the soil's
+    pressure-sinkage law at P' (Bekker: z_P = (P'/k)^(1/n)).
 
     Parameters
     ----------
     soil : :class:`jaxterra.Soil`
     tire : :class:`jaxterra.FlexibleTire`
+    slip : i [-] (for slip-dependent laws)
 
     Returns
     -------
     z_P : [m]; the rigid-wheel sinkage at which the soil pressure reaches P' = Pi + Pc
     """
-    k = soil.k_c / tire.width + soil.k_phi
-    return safe_pow(tire.limit_pressure / k, 1.0 / soil.n)
+    return soil.pressure_sinkage.sinkage(soil, tire.width, tire.limit_pressure, slip)
 
 
-def rut_depth(soil, gear, sinkage):
+def rut_depth(soil, gear, sinkage, slip=0.0):
     """Depth of the rut left behind [m]: the sinkage for a rigid wheel, min(z_TH, z_P) for a tire.
 
     Parameters
@@ -70,15 +69,16 @@ def rut_depth(soil, gear, sinkage):
     soil : :class:`jaxterra.Soil`
     gear : RigidWheel or FlexibleTire
     sinkage : z_TH, sinkage of the undeflected rim [m]
+    slip : i [-] (for slip-dependent laws)
     """
     if isinstance(gear, FlexibleTire):
-        return jnp.minimum(sinkage, flat_zone_sinkage(soil, gear))
+        return jnp.minimum(sinkage, flat_zone_sinkage(soil, gear, slip))
     return jnp.asarray(sinkage)
 
 
-def deflection(soil, tire: FlexibleTire, sinkage):
+def deflection(soil, tire: FlexibleTire, sinkage, slip=0.0):
     """Tire deflection max(z_TH - z_P, 0) [m] at undeflected-rim sinkage z_TH [m]."""
-    return jnp.maximum(sinkage - flat_zone_sinkage(soil, tire), 0.0)
+    return jnp.maximum(sinkage - flat_zone_sinkage(soil, tire, slip), 0.0)
 
 
 def flat_zone_front_angle(radius, theta1, theta_m, z_p):

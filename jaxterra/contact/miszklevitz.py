@@ -27,7 +27,9 @@ on virgin soil the actual entry), psi2 the actual exit angle on the CURRENT (rut
 parabola is not extended to the theoretical exit on the original profile because the soil
 unloads at once (Figs. 12-13). The peak is Bekker's law at the depth z_m of the rim's point at
 psi0 below the original ground chord of slope theta_G (eqs. 43-44, 48):
-    z_m = r sin(theta_G - psi0) - r sin(theta_G - psi1),   sigma_max = (k_c/b + k_phi) z_m^n.
+    z_m = r sin(theta_G - psi0) - r sin(theta_G - psi1),   sigma_max = p(z_m),
+with p the soil's pressure-sinkage law (``soil.pressure_sinkage``; Bekker's (k_c/b + k_phi) z^n
+by default) and the shear from ``soil.shear`` (Janosi-Hanamoto by default).
 
 Reloading and rebound (Fig. 12-13). After a pass the soil springs back by Delta = p / k_u
 (``Soil.k_unload``; where it is 0, "no rebound", a stiff reload modulus of 1e9 N/m^3 is used, so
@@ -83,11 +85,13 @@ from typing import Any
 
 import jax
 import jax.numpy as jnp
-import numpy as np
 
-from ._math import safe_pow, safe_sqrt
-from .forces import WheelForces
-from .quadrature import Rule, gauss_legendre
+from .._math import safe_sqrt
+from .._pytree import pytree_dataclass
+from ..forces import WheelForces
+from ..quadrature import Rule, gauss_legendre
+from .base import ContactModel
+from .geometry import entry_angle
 
 __all__ = [
     "Miszklevitz",
@@ -99,7 +103,6 @@ __all__ = [
     "VEHICLE_RULE",
     "STIFF_RELOAD_MODULUS",
     "SPEED_EPS",
-    "validation_tables",
 ]
 
 #: Quadrature rule on each piece of the patch inside the vehicle right-hand side. Measured in
@@ -190,20 +193,6 @@ class ContactForces:
     flat_zone: Any
 
 
-def _half_angle(penetration, radius):
-    """alpha = arccos(1 - e/r) = 2 arcsin(sqrt(e / 2r)) [rad], 0 for e <= 0, pi for e >= 2r."""
-    s = jnp.minimum(safe_sqrt(penetration / (2.0 * radius)), 1.0)
-    return 2.0 * jnp.arcsin(s)
-
-
-def _mobilised(j, K):
-    """1 - exp(-j/K), odd in j (the Janosi-Hanamoto factor)."""
-    x = jnp.clip(j / K, -80.0, 80.0)
-    pos = x >= 0
-    e = jnp.expm1(jnp.where(pos, -x, x))  # one expm1 of -|x| (slope 1 at x = 0 either way)
-    return jnp.where(pos, -e, e)
-
-
 def _ex(a):
     """``a[..., None]``: a trailing axis for the quadrature nodes."""
     return jnp.asarray(a)[..., None]
@@ -251,22 +240,16 @@ def parabola_normal_force(sigma_max, entry_angle, exit_angle, radius, width):
 
 
 def _pieces(rule: Rule, t_breaks):
-    """Nodes u in [0, 1] and weights of ``rule`` mapped on [t_a, t_b] for each break pair.
-
-    Returns (t, w) with shape (..., pieces * size) built from traced breaks.
-    """
-    u = jnp.asarray(np.asarray(rule.nodes))
-    wu = jnp.asarray(np.asarray(rule.weights))
-    ts, ws = [], []
-    for lo, hi in t_breaks:
-        span = (hi - lo)[..., None]
-        ts.append(lo[..., None] + span * u)
-        ws.append(span * wu)
-    return jnp.concatenate(ts, axis=-1), jnp.concatenate(ws, axis=-1)
+    """Nodes and weights of ``rule`` on [t_a, t_b] for each break pair (``Rule.points``),
+    concatenated on a trailing axis: shape (..., pieces * size)."""
+    pts = [rule.points(lo, hi) for lo, hi in t_breaks]
+    return (jnp.concatenate([t for t, _ in pts], axis=-1),
+            jnp.concatenate([w for _, w in pts], axis=-1))
 
 
 def wheel_soil_forces(gear, soil, position, pitch, spin, velocity, terrain: LocalTerrain, *,
-                      rule: Rule = VEHICLE_RULE, speed_eps: float = SPEED_EPS) -> ContactForces:
+                      rule: Rule = VEHICLE_RULE, speed_eps: float = SPEED_EPS,
+                      slip=None) -> ContactForces:
     """Soil forces on a wheel at any position over a local terrain (Miszklevitz 1973).
 
     Everything broadcasts: a batch of wheels, soils or terrains gives a batch of forces. Values
@@ -284,6 +267,8 @@ def wheel_soil_forces(gear, soil, position, pitch, spin, velocity, terrain: Loca
     terrain : :class:`LocalTerrain` around the wheel
     rule : static quadrature rule on each piece of the patch
     speed_eps : v_eps [m/s] of the shear time base (static)
+    slip : i [-] passed to slip-dependent laws; ``None``: from the kinematics,
+        (omega r - v_x) / D with the time base D below (1 - V/(omega r) when driving)
 
     Returns
     -------
@@ -293,27 +278,30 @@ def wheel_soil_forces(gear, soil, position, pitch, spin, velocity, terrain: Loca
     vx, vz = velocity
     r, b = gear.radius, gear.width
     half_pi = 0.5 * math.pi
-    k = soil.k_c / b + soil.k_phi
-    tan_phi = jnp.tan(soil.phi)
 
     # Original profile: entry angle psi1 (eq. 42: the chord's slope is the local ground slope).
     tg = terrain.original_slope
     cg = jnp.cos(tg)
     zo = terrain.original_height + jnp.tan(tg) * (x - terrain.x)
     d_o = (z - zo) * cg
-    a_o = _half_angle(r - d_o, r)
+    a_o = entry_angle(r, r - d_o)
     psi1 = tg - half_pi + a_o
     # Current profile: actual exit angle psi2 (Fig. 13).
     tc = terrain.current_slope
     zc = terrain.current_height + jnp.tan(tc) * (x - terrain.x)
     d_c = (z - zc) * jnp.cos(tc)
-    a_c = _half_angle(r - d_c, r)
+    a_c = entry_angle(r, r - d_c)
     psi2 = tc - half_pi - a_c
     h = jnp.maximum(psi1 - psi2, 0.0)
     psi0 = psi1 - 0.5 * h
     # Peak stress at the patch centre (eqs. 44, 48), capped by elastic reloading of a rut.
     z_m = r * (jnp.sin(tg - psi0) - jnp.sin(tg - psi1))
-    virgin = k * safe_pow(z_m, soil.n)
+    wr = spin * r
+    speed = jnp.sqrt(vx * vx + vz * vz + speed_eps * speed_eps)
+    D = jnp.maximum(jnp.abs(wr), speed)
+    if slip is None:  # 1 - V/(omega r) driving, the skid form braking
+        slip = jnp.clip((wr - vx) / D, -1.0, 1.0)
+    virgin = soil.pressure_sinkage(soil, b, z_m, slip)
     penetration = jnp.maximum(jnp.maximum(r - d_c, z_m - terrain.rut_ahead * cg), 0.0)
     sigma_max = jnp.minimum(virgin, terrain.reload_modulus * penetration)
 
@@ -335,9 +323,6 @@ def wheel_soil_forces(gear, soil, position, pitch, spin, velocity, terrain: Loca
     sigma = sigma_max[..., None] * 4.0 * t * (1.0 - t)
 
     # Shear displacement (eq. 49 with the time base D, see the module docstring).
-    wr = spin * r
-    speed = jnp.sqrt(vx * vx + vz * vz + speed_eps * speed_eps)
-    D = jnp.maximum(jnp.abs(wr), speed)
     c1, s1 = _ex(jnp.cos(psi1)), _ex(jnp.sin(psi1))
     wr_, vx_, vz_, D_ = _ex(wr), _ex(vx), _ex(vz), _ex(D)
 
@@ -345,8 +330,8 @@ def wheel_soil_forces(gear, soil, position, pitch, spin, velocity, terrain: Loca
         return (wr_ * r * hh * tt + r * (vx_ * (cp - c1) + vz_ * (sp - s1))) / D_
 
     j = shear_disp(cos_p, sin_p, t)
-    c_, tan_, K_ = _ex(soil.c), _ex(tan_phi), _ex(soil.K)
-    tau = (c_ + sigma * tan_) * _mobilised(j, K_)
+    soil_ = jax.tree_util.tree_map(_ex, soil)  # soil values against the trailing node axis
+    tau = soil.shear(soil_, sigma, j)
 
     br = b * r
     wh = w * hh  # weights in psi
@@ -363,7 +348,7 @@ def wheel_soil_forces(gear, soil, position, pitch, spin, velocity, terrain: Loca
         tz, wz = _pieces(rule, [(t_a, t_b)])
         pz = psi1[..., None] - hh * tz
         jz = shear_disp(jnp.cos(pz), jnp.sin(pz), tz)
-        tauz = (c_ + _ex(p_lim) * tan_) * _mobilised(jz, K_)
+        tauz = soil.shear(soil_, _ex(p_lim), jz)
         integral = jnp.sum(wz * hh * tauz, axis=-1)  # ∫ tau dpsi over the zone
         # 2 sin(zone/2) / zone, finite at zone = 0 (jnp.sinc is gradient-safe at 0).
         chord_ratio = jnp.sinc(zone / (2.0 * math.pi))
@@ -391,8 +376,9 @@ def wheel_soil_forces(gear, soil, position, pitch, spin, velocity, terrain: Loca
     )
 
 
+@pytree_dataclass
 @dataclasses.dataclass(frozen=True)
-class Miszklevitz:
+class Miszklevitz(ContactModel):
     """Miszklevitz's parabolic distribution on level ground, for :func:`jaxterra.steady_state`.
 
     A static (hashable) choice of model, never traced: ``steady_state(soil, gear, load, slip,
@@ -409,7 +395,7 @@ class Miszklevitz:
         This is the state of a vehicle standing on soft soil.
     """
 
-    rolling: bool = True
+    rolling: bool = dataclasses.field(default=True, metadata=dict(static=True))
 
     def __post_init__(self) -> None:
         if not isinstance(self.rolling, bool):
@@ -420,10 +406,9 @@ class Miszklevitz:
         r = gear.radius
         z0 = jnp.asarray(sinkage)
         slip = jnp.asarray(slip)
-        k = soil.k_c / gear.width + soil.k_phi
         k_u = reload_modulus(soil.k_unload)
         if self.rolling:
-            rebound = k * safe_pow(z0, soil.n) / k_u
+            rebound = soil.pressure_sinkage(soil, gear.width, z0, slip) / k_u
             current = jnp.minimum(-z0 + rebound, 0.0)
             # omega r = 1 m/s, V = (1 - i) omega r: eq. (50) for any sign of the slip.
             spin = 1.0 / r
@@ -438,9 +423,11 @@ class Miszklevitz:
         shape = jnp.broadcast_shapes(jnp.shape(z0), jnp.shape(slip))
         vx = jnp.broadcast_to(vx, shape)
         return wheel_soil_forces(gear, soil, (0.0, r - z0), 0.0, spin, (vx, jnp.zeros_like(vx)),
-                                 terrain, rule=rule, speed_eps=0.0 if self.rolling else SPEED_EPS)
+                                 terrain, rule=rule, speed_eps=0.0 if self.rolling else SPEED_EPS,
+                                 slip=slip)
 
-    def forces(self, soil, gear, sinkage, slip, rule: Rule = VEHICLE_RULE) -> WheelForces:
+    def forces(self, soil, gear, sinkage, slip, rule: Rule = VEHICLE_RULE, *,
+               previous_sinkage=None) -> WheelForces:
         """Soil forces on a wheel on level ground at a given sinkage and slip.
 
         Parameters
@@ -456,7 +443,10 @@ class Miszklevitz:
         :class:`jaxterra.forces.WheelForces`; angles from the downward vertical
         (theta = psi + pi/2: entry positive, exit <= 0 behind the axle)
         """
-        cf = self.contact(soil, gear, sinkage, slip, rule)
+        if previous_sinkage is not None:
+            raise ValueError("Miszklevitz.forces: previous_sinkage is not supported (the vehicle "
+                             "keeps its ruts in jaxterra.vehicle.Terrain)")
+        cf = self.contact(soil, gear, sinkage, slip, rule or VEHICLE_RULE)
         return WheelForces(
             vertical_force=cf.vertical_force,
             drawbar_pull=cf.horizontal_force,
@@ -466,23 +456,6 @@ class Miszklevitz:
             exit_angle=cf.exit_angle + 0.5 * math.pi,
         )
 
-    def vertical_force(self, soil, gear, sinkage, slip, rule: Rule = VEHICLE_RULE):
+    def vertical_force(self, soil, gear, sinkage, slip, rule: Rule = VEHICLE_RULE, **kwargs):
         """W [N] only."""
-        return self.contact(soil, gear, sinkage, slip, rule).vertical_force
-
-
-def validation_tables() -> dict[str, np.ndarray]:
-    """Tables 2 and 3 of Miszklevitz (1973): vehicle velocity [in/s] against time [s].
-
-    Read from the packaged ``data/miszklevitz1973_tables.csv``; keys ``time_s``, ``v_kphi30``,
-    ``v_kphi40``, ``v_kphi50`` (15 % slope) and ``v_slope15``, ``v_slope17_5``, ``v_slope20``
-    (k_phi = 40); cells lost in the OCR are NaN.
-    """
-    from importlib import resources
-
-    text = resources.files("jaxterra").joinpath("data/miszklevitz1973_tables.csv").read_text()
-    rows = [ln for ln in text.splitlines() if ln.strip() and not ln.startswith("#")]
-    names = rows[0].split(",")
-    data = [[float(c) if c.strip() else np.nan for c in ln.split(",")] for ln in rows[1:]]
-    arr = np.asarray(data, dtype=float)
-    return {n: arr[:, i] for i, n in enumerate(names)}
+        return self.contact(soil, gear, sinkage, slip, rule or VEHICLE_RULE).vertical_force

@@ -44,15 +44,18 @@ References
 from __future__ import annotations
 
 import dataclasses
-from typing import Any
 
 import jax.numpy as jnp
 
-from . import status as _status
-from ._math import safe_pow, safe_sqrt
-from ._pytree import pytree_dataclass
-from .operating_point import OperatingPoint
-from .soil import Soil, check_range
+from .. import status as _status
+from .._checks import check_range
+from .._math import safe_sqrt
+from .._pytree import pytree_dataclass
+from ..gear import Track
+from ..laws.shear import track_factor as slip_factor
+from ..operating_point import OperatingPoint
+from ..soil import Soil
+from .base import ContactModel
 
 __all__ = [
     "Track",
@@ -63,62 +66,16 @@ __all__ = [
     "bulldozing_resistance",
     "drawbar_pull",
     "track_steady_state",
+    "TrackModel",
 ]
-
-
-@pytree_dataclass
-@dataclasses.dataclass(frozen=True)
-class Track:
-    """A rigid track (or any flat, uniformly loaded traction element) on level soil.
-
-    Parameters
-    ----------
-    length : contact length L [m], > 0
-    width : track width b [m], > 0 (the smaller plate dimension in Bekker's k_c/b)
-    sprocket_radius : pitch radius of the driving sprocket [m], >= 0; the sprocket torque is
-        H times this radius. 0 means "not given" and reports a zero torque.
-    bulldozing : static; include the bulldozing resistance Rb of the track front (default True)
-    """
-
-    length: Any
-    width: Any
-    sprocket_radius: Any = 0.0
-    bulldozing: bool = dataclasses.field(default=True, metadata=dict(static=True))
-
-    def __post_init__(self) -> None:
-        check_range("Track", "length", self.length, lo=0.0, lo_open=True, unit="[m]")
-        check_range("Track", "width", self.width, lo=0.0, lo_open=True, unit="[m]")
-        check_range("Track", "sprocket_radius", self.sprocket_radius, lo=0.0, unit="[m]")
-
-    @property
-    def area(self):
-        """Contact area A = b L [m^2]."""
-        return self.length * self.width
-
-    def replace(self, **changes: Any) -> Track:
-        """A copy with some fields changed (validated like the constructor)."""
-        return dataclasses.replace(self, **changes)
-
-
-def slip_factor(x):
-    """The Janosi-Hanamoto track factor g(x) = 1 - (1 - exp(-x))/x, odd-extended to x < 0.
-
-    x = i L / K [-]. g(0) = 0, g'(0) = 1/2, g -> 1 as x -> inf. For |x| < 1e-2 the Taylor
-    series x/2 - x^2/6 + x^3/24 - x^4/120 is used (its truncation error is below 3e-11
-    relative), elsewhere the closed form with ``expm1``; the double ``where`` keeps the
-    gradient finite at x = 0.
-    """
-    ax = jnp.abs(x)
-    small = ax < 1e-2
-    xs = jnp.where(small, 1.0, ax)
-    closed = 1.0 + jnp.expm1(-jnp.minimum(xs, 80.0)) / xs
-    # odd series written in x itself (not sign(x) * series(|x|)) so that dg/dx(0) = 1/2
-    series = x * (0.5 - ax * (1.0 / 6.0 - ax * (1.0 / 24.0 - ax / 120.0)))
-    return jnp.where(small, series, jnp.sign(x) * closed)
 
 
 def thrust(soil: Soil, track: Track, load, slip):
     """Gross thrust H [N], eq. (2) of Chang & Baker (1973).
+
+    H = A tau_mean(p, i L), the soil's shear law (``soil.shear.mean``) averaged over the shear
+    displacements j = i x, 0 <= x <= L, under the uniform pressure p = W / A; for
+    Janosi-Hanamoto (the default) this is
 
     H = (A c + W tan phi) [1 - K/(i L) (1 - exp(-i L/K))]
 
@@ -133,34 +90,32 @@ def thrust(soil: Soil, track: Track, load, slip):
     -------
     H : [N]; tends to A c + W tan phi as i L / K -> inf.
     """
-    h_max = track.area * soil.c + load * jnp.tan(soil.phi)
-    return h_max * slip_factor(slip * track.length / soil.K)
+    area = track.area
+    return area * soil.shear.mean(soil, load / area, slip * track.length)
 
 
-def sinkage(soil: Soil, track: Track, load):
-    """Static sinkage z = (p/k)^(1/n) [m], p = W/(b L), k = k_c/b + k_phi; eq. (4) of [1]_."""
-    k = soil.k_c / track.width + soil.k_phi
-    p = load / track.area
-    return safe_pow(p / k, 1.0 / soil.n)
+def sinkage(soil: Soil, track: Track, load, slip=0.0):
+    """Static sinkage z [m] under p = W/(b L): the inverse of the soil's pressure-sinkage law
+    (Bekker: z = (p/k)^(1/n), k = k_c/b + k_phi; eq. (4) of [1]_)."""
+    return soil.pressure_sinkage.sinkage(soil, track.width, load / track.area, slip)
 
 
-def compaction_resistance(soil: Soil, track: Track, load):
-    """Compaction (motion) resistance Rc [N], eq. (3) of Chang & Baker (1973) (Bekker).
+def compaction_resistance(soil: Soil, track: Track, load, slip=0.0):
+    """Compaction (motion) resistance Rc = b * work(z) [N], the work of the soil's
+    pressure-sinkage law to the sinkage z of :func:`sinkage` per unit distance.
 
-    Rc = [1 / ((n + 1) (b k)^(1/n))] (W / L)^((n + 1)/n),  k = k_c / b + k_phi
-
-    which equals b k z^(n+1)/(n+1) with z from :func:`sinkage`.
+    For Bekker's law this is eq. (3) of Chang & Baker (1973),
+    Rc = b k z^(n+1)/(n+1) = [1 / ((n + 1) (b k)^(1/n))] (W / L)^((n + 1)/n), k = k_c / b + k_phi.
 
     Parameters
     ----------
-    soil : :class:`jaxterra.Soil` (k_c [N/m^(n+1)], k_phi [N/m^(n+2)], n [-] used)
+    soil : :class:`jaxterra.Soil`
     track : :class:`Track`
     load : W [N]
+    slip : i [-] (for slip-dependent laws)
     """
-    b = track.width
-    k = soil.k_c / b + soil.k_phi
-    n = soil.n
-    return safe_pow(load / track.length, (n + 1.0) / n) / ((n + 1.0) * safe_pow(b * k, 1.0 / n))
+    z = sinkage(soil, track, load, slip)
+    return track.width * soil.pressure_sinkage.work(soil, track.width, z, slip)
 
 
 def bulldozing_resistance(soil: Soil, track: Track, depth):
@@ -186,8 +141,9 @@ def drawbar_pull(soil: Soil, track: Track, load, slip):
     Parameters as :func:`thrust`. Rb is included when ``track.bulldozing`` is True.
     """
     h = thrust(soil, track, load, slip)
-    rc = compaction_resistance(soil, track, load)
-    rb = bulldozing_resistance(soil, track, sinkage(soil, track, load)) if track.bulldozing else 0.0
+    rc = compaction_resistance(soil, track, load, slip)
+    rb = (bulldozing_resistance(soil, track, sinkage(soil, track, load, slip))
+          if track.bulldozing else 0.0)
     return h - (rc + rb)
 
 
@@ -222,8 +178,8 @@ def track_steady_state(soil: Soil, track: Track, load, slip) -> OperatingPoint:
     s = jnp.where(valid_in, slip, 0.0)
 
     h = thrust(soil, track, w, s)
-    z = sinkage(soil, track, w)
-    rc = compaction_resistance(soil, track, w)
+    z = sinkage(soil, track, w, s)
+    rc = compaction_resistance(soil, track, w, s)
     rb = bulldozing_resistance(soil, track, z) if track.bulldozing else jnp.zeros_like(rc)
     dp = h - (rc + rb)
     pos = h > 0
@@ -252,3 +208,24 @@ def track_steady_state(soil: Soil, track: Track, load, slip) -> OperatingPoint:
         load=jnp.broadcast_to(load, shape).astype(z.dtype),
         status=code,
     )
+
+
+@pytree_dataclass
+@dataclasses.dataclass(frozen=True)
+class TrackModel(ContactModel):
+    """The track equations above as a contact model: the default for a :class:`Track`.
+
+    The vertical equilibrium is closed-form (uniform pressure W / A), so
+    :func:`jaxterra.steady_state` calls :meth:`steady_state` instead of a sinkage solve.
+    """
+
+    closed_form = True
+
+    def steady_state(self, soil, gear, load, slip, **options):
+        """:func:`track_steady_state` (``options`` of the wheel solve are ignored)."""
+        return track_steady_state(soil, gear, load, slip)
+
+    def forces(self, soil, gear, sinkage, slip, rule=None, *, previous_sinkage=None):
+        """Not defined: a track's sinkage follows from its load (use :meth:`steady_state`)."""
+        raise ValueError("TrackModel.forces: a track's sinkage is set by its load; call "
+                         "jaxterra.steady_state(soil, track, load, slip)")

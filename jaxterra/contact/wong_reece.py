@@ -1,16 +1,19 @@
 """Stress under a rigid wheel or a flexible tire, and the resulting soil forces.
 
-The default distribution is Wong & Reece's [1] (formulas in ``DESIGN.md``; angles theta measured
+The default distribution is Wong & Reece's [1] (angles theta measured
 from the downward vertical through the axle, positive forward):
 
 - entry angle theta1 = arccos(1 - z0/r) (computed as 2 arcsin(sqrt(z0 / 2r)), accurate at small
-  sinkage), exit angle theta2 (0 by default, negative behind the axle);
+  sinkage), rear angle theta2 = exit_angle - (c3 + c4 i) theta1 (0 by default, negative behind
+  the axle);
 - angle of maximum stress theta_m = (c1 + c2 i) theta1, c1 = 0.43, c2 = 0.32 [2];
-- front (theta_m <= theta <= theta1): sigma = (k_c/b + k_phi) r^n (cos theta - cos theta1)^n;
+- front (theta_m <= theta <= theta1): sigma = p(r (cos theta - cos theta1)), p the soil's
+  pressure-sinkage law (``soil.pressure_sinkage``; Bekker's (k_c/b + k_phi) z^n by default);
 - rear (theta2 <= theta < theta_m): sigma at the equivalent front angle
   theta1 - (theta - theta2) / (theta_m - theta2) (theta1 - theta_m);
 - shear displacement j = r [(theta1 - theta) - (1 - i)(sin theta1 - sin theta)],
-  tau = (c + sigma tan phi)(1 - exp(-j/K)) (Janosi-Hanamoto, odd in j);
+  tau = ``soil.shear(soil, sigma, j)`` (Janosi-Hanamoto (c + sigma tan phi)(1 - exp(-j/K)) by
+  default, odd in j);
 - W = r b ∫ (sigma cos theta + tau sin theta), DP = r b ∫ (tau cos theta - sigma sin theta),
   T = r^2 b ∫ tau, thrust = r b ∫ tau cos theta, over [theta2, theta1].
 
@@ -18,17 +21,17 @@ The patch is integrated in pieces, [theta2, theta_m] and [theta_m, theta1] (the 
 kink at theta_m), with the static quadrature rule on each piece; by default a third break at the
 shear-reversal angle of a braked wheel (:func:`shear_reversal_angle`, where j changes sign and,
 with a small K, tau swings from +strength to -strength over a narrow band). A flexible tire adds
-the flat zone of :mod:`jaxterra.tire` (two more break points), a second pass on a rut adds the
+the flat zone of :mod:`jaxterra.contact.flat_zone` (two more break points), a second pass on a rut adds the
 break where the reloading law meets the virgin loading law.
 
 Second pass on a rut (multi-pass): a first pass left a rut of maximum sinkage z_u (below the
-original surface) under the pressure p_u = k z_u^n. The soil then rebounds by p_u / k_u
+original surface) under the pressure p_u = p(z_u). The soil then rebounds by p_u / k_u
 (Wong's unloading/reloading law, :func:`jaxterra.laws.unloading`, stiffness ``Soil.k_unload``;
 k_u = 0 means no rebound) to the rut floor z_f = max(z_u - p_u / k_u, 0). A wheel at sinkage
 z0 > z_f (below the original surface) touches the rut from the effective entry angle
 theta1 = arccos(1 - (z0 - z_f)/r); along its front the local sinkage below the original surface
 is d = z_f + r (cos theta - cos theta1); the normal stress is the reloading law
-p_u - k_u (z_u - d) for d < z_u and Bekker's virgin law k d^n beyond; the Wong-Reece rear
+p_u - k_u (z_u - d) for d < z_u and the virgin law p(d) beyond; the Wong-Reece rear
 mapping, theta_m and the shear displacement are taken from the effective entry angle.
 
 References
@@ -47,36 +50,31 @@ import math
 import jax
 import jax.numpy as jnp
 
-from . import tire as _tire
-from ._math import safe_div, safe_pow
-from .forces import WheelForces
-from .gear import FlexibleTire
-from .laws.pressure_sinkage import unloading
-from .quadrature import DEFAULT_PATCH_RULE, Rule
-from .soil import check_range
+from .._checks import check_range
+from .._math import safe_div
+from .._pytree import pytree_dataclass
+from ..forces import WheelForces
+from ..gear import FlexibleTire
+from ..laws.pressure_sinkage import unloading
+from ..quadrature import DEFAULT_PATCH_RULE, Rule
+from . import flat_zone as _tire
+from .base import ContactModel
+from .geometry import entry_angle, front_to_rear, rear_to_front, sincos
 
 __all__ = ["WongReece", "wong_reece_stresses", "wheel_forces", "entry_angle", "rut_floor",
            "previous_pressure", "shear_reversal_angle"]
 
 
-def entry_angle(radius, sinkage):
-    """theta1 = arccos(1 - z0/r) = 2 arcsin(sqrt(z0 / (2 r))) [rad], 0 for z0 <= 0, pi for z0 >= 2r.
-
-    Parameters
-    ----------
-    radius : r [m]
-    sinkage : z0 [m]
-    """
-    h = jnp.asarray(sinkage) / (2.0 * radius)
-    inside = (h > 0) & (h < 1)
-    hs = jnp.where(inside, h, 0.25)
-    return jnp.where(inside, 2.0 * jnp.arcsin(jnp.sqrt(hs)), jnp.where(h >= 1, math.pi, 0.0))
+def _e(x):
+    """A per-point value against node arrays: nodes lie on the LEADING axis (nodes,) + S, so
+    per-point arrays of shape S broadcast as they are (contiguous, vectorised loops on CPU)."""
+    return jnp.asarray(x)
 
 
 def previous_pressure(soil, gear, previous_sinkage):
-    """p_u = k z_u^n [Pa], the pressure a previous pass reached at its maximum sinkage z_u [m]
+    """p_u = p(z_u) [Pa] (``soil.pressure_sinkage``), the pressure a previous pass reached at its maximum sinkage z_u [m]
     (capped at P' = Pi + Pc for a tire)."""
-    p = (soil.k_c / gear.width + soil.k_phi) * safe_pow(jnp.asarray(previous_sinkage), soil.n)
+    p = soil.pressure_sinkage(soil, gear.width, jnp.asarray(previous_sinkage))
     if isinstance(gear, FlexibleTire):
         p = jnp.minimum(p, gear.limit_pressure)
     return p
@@ -97,64 +95,6 @@ def rut_floor(soil, gear, previous_sinkage):
     return jnp.where(k_u > 0, jnp.maximum(z_prev - safe_div(p_prev, k_u), 0.0), z_prev)
 
 
-def _e(x):
-    """A per-point value against node arrays: nodes lie on the LEADING axis (nodes,) + S, so
-    per-point arrays of shape S broadcast as they are (contiguous, vectorised loops on CPU)."""
-    return jnp.asarray(x)
-
-
-_SIN_COEFFS = tuple((-1.0) ** k / math.factorial(2 * k + 1) for k in range(10))
-_COS_COEFFS = tuple((-1.0) ** k / math.factorial(2 * k) for k in range(11))
-
-
-def _horner(coeffs, x2):
-    acc = coeffs[-1]
-    for c in reversed(coeffs[:-1]):
-        acc = acc * x2 + c
-    return acc
-
-
-def _sincos(x):
-    """sin x, cos x for |x| <= pi (every angle of a contact patch).
-
-    In float32 (sweeps, benchmarks) by their Taylor series to x^19 and x^20 (truncation below
-    1e-9 on |x| <= pi): a few fused multiply-adds instead of XLA's much slower trigonometric
-    calls on CPU. In float64 the library functions.
-    """
-    if jnp.result_type(x) == jnp.float64:
-        return jnp.sin(x), jnp.cos(x)
-    x2 = x * x
-    return x * _horner(_SIN_COEFFS, x2), _horner(_COS_COEFFS, x2)
-
-
-def _pow(x, n):
-    """x^n for x > 0, 0 for x <= 0 (finite gradients), as exp(n log x).
-
-    The same values as :func:`jaxterra._math.safe_pow`; written with exp and log because XLA's
-    CPU ``pow`` costs several times as much per node.
-    """
-    pos = x > 0
-    xs = jnp.where(pos, x, 1.0)
-    return jnp.where(pos, jnp.exp(n * jnp.log(xs)), 0.0)
-
-
-def _mobilised(x):
-    """1 - exp(-x) for x >= 0 and its odd extension (slope 1 at 0): one transcendental."""
-    pos = x >= 0
-    sign = jnp.where(pos, 1.0, -1.0)
-    return -sign * jnp.expm1(-sign * x)
-
-
-def _rear_to_front(theta, theta1, theta_m, theta2):
-    """Equivalent front angle of a rear angle (Wong-Reece)."""
-    return theta1 - safe_div(theta - theta2, theta_m - theta2) * (theta1 - theta_m)
-
-
-def _front_to_rear(theta_f, theta1, theta_m, theta2):
-    """Rear angle whose equivalent front angle is theta_f (inverse of :func:`_rear_to_front`)."""
-    return theta2 + safe_div(theta1 - theta_f, theta1 - theta_m) * (theta_m - theta2)
-
-
 @dataclasses.dataclass(frozen=True)
 class _Patch:
     """Contact geometry and stress law parameters of one wheel state (internal)."""
@@ -165,11 +105,7 @@ class _Patch:
     theta_m: object
     theta2: object
     slip: object
-    modulus: object  # k = k_c/b + k_phi
-    n: object
-    c: object
-    phi: object
-    K: object
+    soil: object  # the soil (its laws: soil.pressure_sinkage, soil.shear)
     floor: object  # depth of the surface the wheel enters (0, or the rut floor)
     cap: object  # limit pressure P' (None: rigid)
     z_prev: object  # previous maximum sinkage (None: virgin soil)
@@ -178,7 +114,6 @@ class _Patch:
     front_breaks: tuple  # extra break angles in [theta_m, theta1]
     cos1: object  # cos(theta1)
     sin1: object  # sin(theta1)
-    tan_phi: object
     flat_front: object = None  # tire flat zone [flat_back, flat_front] (None: rigid)
     flat_back: object = None
 
@@ -186,7 +121,6 @@ class _Patch:
 def _make_patch(dist, soil, gear, sinkage, slip, previous_sinkage=None):
     r = gear.radius
     b = gear.width
-    k = soil.k_c / b + soil.k_phi
     z = jnp.asarray(sinkage)
     floor = 0.0
     z_prev = p_prev = k_unload = None
@@ -198,22 +132,21 @@ def _make_patch(dist, soil, gear, sinkage, slip, previous_sinkage=None):
         floor = rut_floor(soil, gear, z_prev)
     theta1 = entry_angle(r, z - floor)
     theta_m = (dist.c1 + dist.c2 * slip) * theta1
-    theta2 = jnp.asarray(dist.exit_angle, dtype=jnp.result_type(theta1))
+    theta2 = dist.rear_angle(theta1, slip)
     breaks = []
     flat_front = flat_back = None
     if cap is not None:
-        z_p = _tire.flat_zone_sinkage(soil, gear)
+        z_p = _tire.flat_zone_sinkage(soil, gear, slip)
         # local sinkage below the entry surface at the flat-zone edge is z_P - floor
         flat_front = _tire.flat_zone_front_angle(r, theta1, theta_m,
                                                  jnp.maximum(z_p - floor, 0.0))
-        flat_back = _front_to_rear(flat_front, theta1, theta_m, theta2)
+        flat_back = front_to_rear(flat_front, theta1, theta_m, theta2)
         breaks.append(flat_front)
     if z_prev is not None:
         breaks.append(_tire.flat_zone_front_angle(r, theta1, theta_m,
                                                   jnp.maximum(z_prev - floor, 0.0)))
-    fields = (r, b, theta1, theta_m, theta2, jnp.asarray(slip), k, soil.n, soil.c, soil.phi,
-              soil.K, floor, cap, z_prev, p_prev, k_unload, tuple(breaks), jnp.cos(theta1),
-              jnp.sin(theta1), jnp.tan(soil.phi), flat_front, flat_back)
+    fields = (r, b, theta1, theta_m, theta2, jnp.asarray(slip), soil, floor, cap, z_prev, p_prev,
+              k_unload, tuple(breaks), jnp.cos(theta1), jnp.sin(theta1), flat_front, flat_back)
     # Per-point values are computed once: without the barrier XLA fuses them into the per-node
     # loops and recomputes arcsin, sin, cos and tan at every node (several times slower).
     fields = jax.lax.optimization_barrier(fields)
@@ -223,11 +156,12 @@ def _make_patch(dist, soil, gear, sinkage, slip, previous_sinkage=None):
 def _sigma_front(p: _Patch, cos_theta):
     """Normal stress at a front angle with cosine cos_theta (trailing node axis)."""
     local = _e(p.radius) * (cos_theta - _e(p.cos1))  # sinkage below the entry surface
+    law = p.soil.pressure_sinkage
     if p.z_prev is None:
-        sigma = _e(p.modulus) * _pow(local, _e(p.n))
+        sigma = law(p.soil, p.width, local, p.slip)
     else:
         d = local + _e(p.floor)  # below the original surface
-        virgin = _e(p.modulus) * _pow(d, _e(p.n))
+        virgin = law(p.soil, p.width, d, p.slip)
         reload = unloading(d, _e(p.z_prev), _e(p.p_prev), _e(p.k_unload))
         sigma = jnp.where((d >= _e(p.z_prev)) & (local > 0), virgin, reload)
         sigma = jnp.where(local > 0, sigma, 0.0)
@@ -240,11 +174,11 @@ def _stresses(p: _Patch, theta, rear, cos_theta=None, sin_theta=None):
     """sigma, tau at nodes theta; ``rear`` is a bool array or a Python bool (static piece)."""
     theta1 = _e(p.theta1)
     if cos_theta is None:
-        sin_theta, cos_theta = _sincos(theta)
+        sin_theta, cos_theta = sincos(theta)
     if rear is False:
         cos_eq = cos_theta
     else:
-        cos_eq = _sincos(_rear_to_front(theta, theta1, _e(p.theta_m), _e(p.theta2)))[1]
+        cos_eq = sincos(rear_to_front(theta, theta1, _e(p.theta_m), _e(p.theta2)))[1]
         if rear is not True:
             cos_eq = jnp.where(rear, cos_eq, cos_theta)
     sigma = _sigma_front(p, cos_eq)
@@ -256,9 +190,8 @@ def _stresses(p: _Patch, theta, rear, cos_theta=None, sin_theta=None):
         # the rim's extra r (1 - cos theta) dtheta over [max(theta, theta_b), theta_f] comes off.
         lo = jnp.clip(theta, _e(p.flat_back), _e(p.flat_front))
         front = _e(p.flat_front)
-        j = j - _e(p.radius) * ((front - lo) - (_sincos(front)[0] - _sincos(lo)[0]))
-    # Janosi-Hanamoto, tau = (c + sigma tan phi)(1 - exp(-j/K)), odd in j
-    tau = (_e(p.c) + sigma * _e(p.tan_phi)) * _mobilised(j / _e(p.K))
+        j = j - _e(p.radius) * ((front - lo) - (sincos(front)[0] - sincos(lo)[0]))
+    tau = p.soil.shear(p.soil, sigma, j)  # Janosi-Hanamoto by default, odd in j
     return sigma, tau
 
 
@@ -291,24 +224,12 @@ def _edges(p: _Patch):
     fronts = list(p.front_breaks)
     if len(fronts) == 2:
         fronts = [jnp.minimum(fronts[0], fronts[1]), jnp.maximum(fronts[0], fronts[1])]
-    rear = [_front_to_rear(f, p.theta1, p.theta_m, p.theta2) for f in reversed(fronts)]
+    rear = [front_to_rear(f, p.theta1, p.theta_m, p.theta2) for f in reversed(fronts)]
     theta0 = shear_reversal_angle(p.theta1, p.theta_m, p.theta2, p.slip)
     edges = [p.theta2, *rear, p.theta_m, *fronts, p.theta1, theta0]
     shape = jnp.broadcast_shapes(*[jnp.shape(e) for e in edges])
     stacked = jnp.stack([jnp.broadcast_to(e, shape) for e in edges], axis=-1)
     return jnp.sort(stacked, axis=-1)
-
-
-def _points(rule: Rule, a, b):
-    """Nodes and weights of ``rule`` on [a, b] with the node axis first: (size,) + S."""
-    a = jnp.asarray(a)
-    b = jnp.asarray(b)
-    dtype = jnp.result_type(a, b, float)
-    shape = (rule.size,) + (1,) * jnp.ndim(a - b)
-    t = rule.node_array(dtype).reshape(shape)
-    w = rule.weight_array(dtype).reshape(shape)
-    h = b - a
-    return a + h * t, h * w
 
 
 def _nodes(p: _Patch, rule: Rule, split_reversal: bool = True):
@@ -323,7 +244,7 @@ def _nodes(p: _Patch, rule: Rule, split_reversal: bool = True):
         edges = jax.lax.optimization_barrier(_edges(p))
         for k in range(edges.shape[-1] - 1):
             a, b = edges[..., k], edges[..., k + 1]
-            x, w = _points(rule, a, b)
+            x, w = rule.points(a, b, leading=True)
             xs.append(x)
             ws.append(w)
             rears.append(jnp.broadcast_to(0.5 * (a + b) < p.theta_m, x.shape))
@@ -332,13 +253,13 @@ def _nodes(p: _Patch, rule: Rule, split_reversal: bool = True):
     fronts = list(p.front_breaks)
     if len(fronts) == 2:
         fronts = [jnp.minimum(fronts[0], fronts[1]), jnp.maximum(fronts[0], fronts[1])]
-    rear_edges = [p.theta2, *[_front_to_rear(f, p.theta1, p.theta_m, p.theta2)
+    rear_edges = [p.theta2, *[front_to_rear(f, p.theta1, p.theta_m, p.theta2)
                               for f in reversed(fronts)], p.theta_m]
     front_edges = [p.theta_m, *fronts, p.theta1]
     mask = []
     for edges, is_rear in ((rear_edges, True), (front_edges, False)):
         for a, b in zip(edges[:-1], edges[1:]):
-            x, w = _points(rule, a, b)
+            x, w = rule.points(a, b, leading=True)
             xs.append(x)
             ws.append(w)
             mask.extend([is_rear] * rule.size)
@@ -348,7 +269,7 @@ def _nodes(p: _Patch, rule: Rule, split_reversal: bool = True):
 def _integrate(p: _Patch, rule: Rule, need_all: bool = True, split_reversal: bool = True):
     """r b ∫ ... over the patch: returns (W, DP, T, thrust)."""
     x, w, rear = _nodes(p, rule, split_reversal)
-    sx, cx = _sincos(x)
+    sx, cx = sincos(x)
     if isinstance(rear, tuple):  # static mask: the equivalent angle only on rear nodes
         n_rear = sum(rear)
         sig_r, tau_r = _stresses(p, x[:n_rear], True, cx[:n_rear], sx[:n_rear])
@@ -367,18 +288,30 @@ def _integrate(p: _Patch, rule: Rule, need_all: bool = True, split_reversal: boo
     return rb * W, rb * DP, rb * p.radius * T, rb * H
 
 
+@pytree_dataclass
 @dataclasses.dataclass(frozen=True)
-class WongReece:
+class WongReece(ContactModel):
     """Wong & Reece's normal and shear stress distribution under a rigid wheel or tire.
 
-    A static (hashable) choice of model: pass it as ``distribution=`` to
-    :func:`jaxterra.steady_state`; it is never traced.
+    Pass it as ``distribution=`` to :func:`jaxterra.steady_state` (it is the default for wheels
+    and tires). Its coefficients are pytree leaves: they ``vmap``, differentiate, and are fitted
+    by name (``"distribution.c3"``); ``split_reversal`` is static.
+
+    Contact geometry that moves with slip i (Wong-Reece family; Ishigami et al. 2007 write the
+    same two lines):
+
+    - angle of maximum stress theta_m = (c1 + c2 i) theta1;
+    - rear contact angle theta2 = exit_angle - (c3 + c4 i) theta1 (negative behind the axle:
+      the rear patch grows with slip when c4 > 0). c3 = c4 = 0 is the classical patch that
+      ends at ``exit_angle``.
 
     Parameters
     ----------
-    c1 : [-], theta_m = (c1 + c2 i) theta1; 0.43 for most soils [2]
+    c1 : [-], 0.43 for most soils [2]
     c2 : [-], 0.32 [2]
-    exit_angle : theta2 [rad], in (-pi/2, 0]; 0 (no rear contact) by default
+    c3 : [-], rear angle at zero slip as a fraction of theta1 (default 0)
+    c4 : [-], its change with slip (default 0)
+    exit_angle : theta2 at c3 = c4 = 0 [rad], in (-pi/2, 0]; 0 (no rear contact) by default
     split_reversal : also split the patch where the shear displacement changes sign under a
         braked wheel (:func:`shear_reversal_angle`; one more piece, needed for accuracy at
         negative slip with a small K); ``False`` saves a third of the nodes when i >= 0
@@ -387,19 +320,27 @@ class WongReece:
     c1: float = 0.43
     c2: float = 0.32
     exit_angle: float = 0.0
-    split_reversal: bool = True
+    split_reversal: bool = dataclasses.field(default=True, metadata=dict(static=True))
+    c3: float = 0.0
+    c4: float = 0.0
 
     def __post_init__(self) -> None:
         if not isinstance(self.split_reversal, bool):
             raise ValueError(f"WongReece.split_reversal = {self.split_reversal!r} must be a bool")
-        for name in ("c1", "c2", "exit_angle"):
-            value = getattr(self, name)
-            if not isinstance(value, (int, float)):
-                raise ValueError(f"WongReece.{name} = {value!r} must be a Python number (static)")
         check_range("WongReece", "c1", self.c1, lo=0.0, hi=1.0, unit="[-]")
         check_range("WongReece", "c2", self.c2, lo=-1.0, hi=1.0, unit="[-]")
+        check_range("WongReece", "c3", self.c3, lo=0.0, hi=1.0, unit="[-]")
+        check_range("WongReece", "c4", self.c4, lo=-1.0, hi=1.0, unit="[-]")
         check_range("WongReece", "exit_angle", self.exit_angle, lo=-math.pi / 2, hi=0.0,
                     lo_open=True, unit="[rad]")
+
+    def rear_angle(self, theta1, slip):
+        """theta2 = exit_angle - (c3 + c4 i) theta1 [rad] (exactly ``exit_angle`` when
+        c3 = c4 = 0 are Python numbers)."""
+        dtype = jnp.result_type(theta1)
+        if all(isinstance(c, (int, float)) and c == 0 for c in (self.c3, self.c4)):
+            return jnp.asarray(self.exit_angle, dtype=dtype)
+        return self.exit_angle - (self.c3 + self.c4 * slip) * theta1
 
     def forces(self, soil, gear, sinkage, slip, rule: Rule = DEFAULT_PATCH_RULE, *,
                previous_sinkage=None) -> WheelForces:
@@ -432,13 +373,13 @@ class WongReece:
         p = _make_patch(self, soil, gear, sinkage, slip, previous_sinkage)
         return _integrate(p, rule, need_all=False, split_reversal=self.split_reversal)[0]
 
-    def rut_depth(self, soil, gear, sinkage):
-        """Depth of the rut the wheel leaves [m] (:func:`jaxterra.tire.rut_depth`)."""
-        return _tire.rut_depth(soil, gear, sinkage)
+    def rut_depth(self, soil, gear, sinkage, slip=0.0):
+        """Depth of the rut the wheel leaves [m] (:func:`jaxterra.contact.flat_zone.rut_depth`)."""
+        return _tire.rut_depth(soil, gear, sinkage, slip)
 
 
 def wong_reece_stresses(soil, gear, theta, sinkage, slip, *, c1=0.43, c2=0.32, exit_angle=0.0,
-                        previous_sinkage=None):
+                        previous_sinkage=None, c3=0.0, c4=0.0):
     """Normal and shear stress (sigma, tau) [Pa] at angles theta under a wheel (Wong-Reece [1]).
 
     Parameters
@@ -451,14 +392,14 @@ def wong_reece_stresses(soil, gear, theta, sinkage, slip, *, c1=0.43, c2=0.32, e
         stresses are 0.
     sinkage : z0 [m]
     slip : i [-]
-    c1, c2, exit_angle : see :class:`WongReece`
+    c1, c2, exit_angle, c3, c4 : see :class:`WongReece`
     previous_sinkage : optional rut of a previous pass [m]
 
     Returns
     -------
     sigma, tau : [Pa], arrays of the broadcast shape
     """
-    dist = WongReece(c1, c2, exit_angle)
+    dist = WongReece(c1=c1, c2=c2, exit_angle=exit_angle, c3=c3, c4=c4)
     p = _make_patch(dist, soil, gear, sinkage, slip, previous_sinkage)
     theta = jnp.asarray(theta)
     sigma, tau = _stresses(p, theta, theta < _e(p.theta_m))
@@ -476,7 +417,7 @@ def wheel_forces(soil, gear, sinkage, slip, *, distribution=WongReece(),
     gear : running gear (RigidWheel, FlexibleTire)
     sinkage : z0 [m]
     slip : i [-]
-    distribution : static stress distribution with a ``forces`` method (default Wong-Reece)
+    distribution : a :class:`jaxterra.contact.ContactModel` (default Wong-Reece)
     rule : static quadrature rule for each piece of the patch
     previous_sinkage : optional previous-pass rut [m] (Wong-Reece only)
     """

@@ -26,7 +26,7 @@ import dataclasses
 
 import jax.numpy as jnp
 
-from .._math import pos_pow, safe_div
+from .._math import pos_pow, safe_div, safe_pow
 from .base import PressureSinkageLaw, law
 
 __all__ = ["bekker", "bekker_modulus", "bekker_sinkage", "reece", "sela_ehrlich", "unloading",
@@ -59,7 +59,7 @@ def bekker(z, width, k_c, k_phi, n):
 
 def bekker_sinkage(p, width, k_c, k_phi, n):
     """Inverse of :func:`bekker`: z = (p / k)^(1/n), eq. (4) of Chang & Baker (1973) [m]."""
-    return pos_pow(p / bekker_modulus(width, k_c, k_phi), 1.0 / n)
+    return safe_pow(p / bekker_modulus(width, k_c, k_phi), 1.0 / n)
 
 
 def reece(z, width, c, unit_weight, k_c_reece, k_phi_reece, n):

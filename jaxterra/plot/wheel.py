@@ -38,7 +38,8 @@ def stress_distribution(soil, gear, sinkage, slip, *, c1=0.43, c2=0.32, exit_ang
     """
     import jax.numpy as jnp
 
-    from ..wheel import entry_angle, wong_reece_stresses
+    from ..contact.geometry import entry_angle
+    from ..contact.wong_reece import wong_reece_stresses
 
     theta1 = float(entry_angle(gear.radius, sinkage))
     theta = jnp.linspace(exit_angle, theta1, points)

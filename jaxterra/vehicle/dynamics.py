@@ -40,7 +40,7 @@ from typing import Any
 import jax
 import jax.numpy as jnp
 
-from ..miszklevitz import VEHICLE_RULE, wheel_soil_forces
+from ..contact.miszklevitz import VEHICLE_RULE, wheel_soil_forces
 from .params import GRAVITY, Vehicle
 from .powertrain import total_ratio, wheel_torque
 from .terrain import Terrain, local_terrain

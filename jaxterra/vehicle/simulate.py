@@ -28,7 +28,7 @@ import jax
 import jax.numpy as jnp
 
 from .. import status as _status
-from ..miszklevitz import VEHICLE_RULE, Miszklevitz
+from ..contact.miszklevitz import VEHICLE_RULE, Miszklevitz
 from ..quadrature import Rule
 from ..soil import check_range, is_concrete
 from .dynamics import Diagnostics, VehicleState, derivatives, hub_positions

@@ -41,7 +41,7 @@ import jax.numpy as jnp
 import numpy as np
 
 from .._math import safe_pow, safe_sqrt
-from ..miszklevitz import LocalTerrain, reload_modulus
+from ..contact.miszklevitz import LocalTerrain, reload_modulus
 from ..soil import Soil, check_range, is_concrete
 
 __all__ = ["Terrain", "local_terrain", "press", "soil_at", "UPDATE_WINDOW"]

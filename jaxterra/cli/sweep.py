@@ -37,8 +37,8 @@ def add_parser(subparsers) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from .sweep import config as _config
-    from .sweep import run as _run
+    from ..sweep import config as _config
+    from ..sweep import run as _run
 
     try:
         with open(args.config) as fh:
@@ -74,7 +74,7 @@ def run(args: argparse.Namespace) -> int:
 
 
 def _plots(result, sens, out: str) -> None:
-    from .plot import sweep as psweep
+    from ..plot import sweep as psweep
 
     fig = psweep.histograms(result)
     fig.savefig(os.path.join(out, "histograms.png"), dpi=100)

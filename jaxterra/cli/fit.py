@@ -14,6 +14,8 @@ from __future__ import annotations
 import json
 import math
 
+from ._common import headless_matplotlib
+
 
 def add_parser(subparsers) -> None:
     p = subparsers.add_parser(
@@ -47,9 +49,9 @@ def run(args) -> int:
     import jax
 
     jax.config.update("jax_enable_x64", True)
-    from . import catalogue
-    from .fit import fit_soil, load_csv, load_json
-    from .gear import FlexibleTire, RigidWheel
+    from .. import catalogue
+    from ..fit import fit_soil, load_csv, load_json
+    from ..gear import FlexibleTire, RigidWheel
 
     if args.wheel is not None:
         gear = RigidWheel(radius=args.wheel[0], width=args.wheel[1])
@@ -82,8 +84,7 @@ def run(args) -> int:
         with open(args.json_out, "w") as fh:
             json.dump(out, fh, indent=1)
     if args.plot:
-        import matplotlib
-        matplotlib.use("Agg")
-        from .plot.fit import plot_fit
+        headless_matplotlib()
+        from ..plot.fit import plot_fit
         plot_fit(res, test).savefig(args.plot, dpi=100)
     return 0 if res.status_text == "converged" else 1

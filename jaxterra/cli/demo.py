@@ -13,11 +13,14 @@ Everything goes into one output folder: PNG figures, ``summary.json`` and CSV ta
 
 from __future__ import annotations
 
+import argparse
 import csv
 import json
 import os
 import sys
 import time
+
+from ._common import headless_matplotlib
 
 
 def add_parser(sub) -> None:
@@ -25,7 +28,7 @@ def add_parser(sub) -> None:
         "demo",
         help="run the main job on the embedded seed data (figures + summary)",
         description=__doc__,
-        formatter_class=__import__("argparse").RawDescriptionHelpFormatter,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     p.add_argument("--out", default="jaxterra-out", help="output folder (default: jaxterra-out)")
     p.add_argument("--samples", type=int, default=4096,
@@ -61,14 +64,12 @@ def _write_csv(path: str, rows: list[dict]) -> None:
 
 
 def _m113(out: str, summary: dict) -> None:
-    import matplotlib
+    headless_matplotlib()
+    from ..plot.track import m113_drawbar_pull
+    from ..seeds import chang_baker
 
-    matplotlib.use("Agg")
-    from . import cases
-    from .plot.track import m113_drawbar_pull
-
-    rows = cases.m113_comparison()
-    lines = cases.m113_summary(rows)
+    rows = chang_baker.m113_comparison()
+    lines = chang_baker.m113_summary(rows)
     _write_csv(os.path.join(out, "m113_drawbar_pull.csv"), rows)
     fig = m113_drawbar_pull(rows)
     fig.savefig(os.path.join(out, "m113_dpw.png"), dpi=120)
@@ -82,16 +83,14 @@ def _m113(out: str, summary: dict) -> None:
 
 
 def _tire(out: str, summary: dict) -> None:
-    import matplotlib
-
-    matplotlib.use("Agg")
+    headless_matplotlib()
     import matplotlib.pyplot as plt
     import numpy as np
 
-    from . import catalogue, empirical, status
-    from .fit import upadhyaya_tests
-    from .gear import FlexibleTire, RigidWheel
-    from .steady import performance_curve
+    from .. import catalogue, empirical, status
+    from ..gear import FlexibleTire, RigidWheel
+    from ..seeds.upadhyaya import upadhyaya_tests
+    from ..steady import performance_curve
 
     tests, rows = upadhyaya_tests(select=[0])
     test, row = tests[0], rows[0]
@@ -147,17 +146,15 @@ def _tire(out: str, summary: dict) -> None:
 
 
 def _fit(out: str, summary: dict) -> None:
-    import matplotlib
-
-    matplotlib.use("Agg")
+    headless_matplotlib()
     import numpy as np
 
-    from .fit import fit_soil
+    from ..fit import fit_soil
 
     test, soil = summary.pop("_tire_test")
     res = fit_soil(test, ("c", "phi", "K"), start=soil.replace(c=2e3, phi=0.5, K=0.01),
                    n_starts=4, max_iter=60)
-    from .plot.fit import plot_fit
+    from ..plot.fit import plot_fit
 
     plot_fit(res, test).savefig(os.path.join(out, "fit_test1.png"), dpi=120)
     names = list(res.names)
@@ -178,12 +175,10 @@ def _fit(out: str, summary: dict) -> None:
 
 
 def _sweep(out: str, summary: dict, samples: int) -> None:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    from .plot.sweep import go_probability_map
-    from .sweep import run_sweep
-    from .sweep.config import example_config, spec_from_config
+    headless_matplotlib()
+    from ..plot.sweep import go_probability_map
+    from ..sweep import run_sweep
+    from ..sweep.config import example_config, spec_from_config
 
     cfg = example_config()
     cfg["n_samples"] = int(samples)

@@ -6,12 +6,11 @@ import csv
 import math
 import sys
 
-from .soil import INCH, POUND_FORCE
+from ..soil import INCH, POUND_FORCE
+from ..vehicle.params import SEED_K_C, SEED_K_UNLOAD
 
 _KPHI = POUND_FORCE / INCH**3
 _KC = POUND_FORCE / INCH**2
-_SEED_KC = 20.0       # keep in step with jaxterra.vehicle.params.SEED_K_C
-_SEED_KU = 6.0e8      # and SEED_K_UNLOAD
 
 
 def add_parser(subparsers) -> None:
@@ -26,11 +25,11 @@ def add_parser(subparsers) -> None:
     p.add_argument("--c", type=float, default=0.0, help="cohesion [Pa]")
     p.add_argument("--phi-deg", type=float, default=math.degrees(math.atan(0.28)),
                    help="friction angle [deg]")
-    p.add_argument("--k-c", type=float, default=_SEED_KC * _KC, help="k_c [N/m^(n+1)]")
+    p.add_argument("--k-c", type=float, default=SEED_K_C * _KC, help="k_c [N/m^(n+1)]")
     p.add_argument("--k-phi", type=float, default=40 * _KPHI, help="k_phi [N/m^(n+2)]")
     p.add_argument("--n", type=float, default=1.0, help="sinkage exponent [-]")
     p.add_argument("--K", type=float, default=0.2 * INCH, help="shear modulus K [m]")
-    p.add_argument("--k-unload", type=float, default=_SEED_KU, help="rebound modulus [N/m^3]")
+    p.add_argument("--k-unload", type=float, default=SEED_K_UNLOAD, help="rebound modulus [N/m^3]")
     p.add_argument("--speed", type=float, default=60 * INCH, help="initial speed [m/s]")
     p.add_argument("--duration", type=float, default=3.0, help="simulated time [s]")
     p.add_argument("--dt", type=float, default=1e-3, help="time step [s]")
@@ -47,8 +46,8 @@ def run(args) -> int:
     import jax.numpy as jnp
     import numpy as np
 
-    from . import vehicle as jv
-    from .soil import Soil, check_range
+    from .. import vehicle as jv
+    from ..soil import Soil, check_range
 
     check_range("simulate", "duration", args.duration, lo=0.0, lo_open=True, unit="[s]")
     check_range("simulate", "dt", args.dt, lo=0.0, lo_open=True, unit="[s]")
@@ -86,7 +85,7 @@ def run(args) -> int:
         if fh is not sys.stdout:
             fh.close()
     if args.plot:
-        from .plot.vehicle import plot_trajectory
+        from ..plot.vehicle import plot_trajectory
         plot_trajectory(tr, label=f"grade {args.grade:g}").savefig(args.plot)
     print(f"jaxterra simulate: {n_steps} steps, speed {float(cols['speed_m_s'][0]):.3f} -> "
           f"{float(cols['speed_m_s'][-1]):.3f} m/s, distance {float(jnp.asarray(tr.distance)):.3f}"

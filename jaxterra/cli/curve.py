@@ -53,11 +53,11 @@ def add_parser(sub) -> None:
 
 
 def _soil(args):
-    from .soil import Soil
+    from ..soil import Soil
 
     values = {}
     if args.soil:
-        from . import catalogue
+        from .. import catalogue
 
         base = catalogue.soil(args.soil, K=args.K, width=args.width)
         values = {f: float(getattr(base, f)) for f in _SOIL_FIELDS}
@@ -77,10 +77,10 @@ def run(args) -> int:
     import jax.numpy as jnp
     import numpy as np
 
-    from .gear import FlexibleTire, RigidWheel
-    from .soil import check_range
-    from .status import describe
-    from .steady import performance_curve
+    from ..gear import FlexibleTire, RigidWheel
+    from ..soil import check_range
+    from ..status import describe
+    from ..steady import performance_curve
 
     soil = _soil(args)
     if args.inflation is None:
@@ -117,7 +117,7 @@ def run(args) -> int:
         with open(args.out, "w", newline="") as fh:
             fh.write(buf.getvalue())
     if args.plot:
-        from .plot.wheel import drawbar_pull_curve
+        from ..plot.wheel import drawbar_pull_curve
 
         fig = drawbar_pull_curve(op, efficiency=True)
         fig.savefig(args.plot, dpi=120)

@@ -1,0 +1,46 @@
+"""The contact-model interface: what :func:`jaxterra.steady_state` and the vehicle call.
+
+A contact model turns a soil (with its laws, ``soil.pressure_sinkage`` and ``soil.shear``), a
+running gear, a sinkage and a slip into one force record, :class:`jaxterra.forces.WheelForces`.
+Models are pytrees (:func:`jaxterra._pytree.pytree_dataclass`): array-valued fields are traced
+(they ``vmap``, differentiate and are fitted by name as ``"distribution.<field>"``), Python
+numbers and fields marked static are compile-time constants.
+
+A new model subclasses :class:`ContactModel` and implements :meth:`ContactModel.forces`; it is
+then usable everywhere a ``distribution=`` is accepted. To make it the default of a running
+gear, add one line to :data:`jaxterra.contact.DEFAULT_MODELS`. A model whose vertical
+equilibrium is closed-form (a track) implements :meth:`ContactModel.steady_state` instead of
+relying on the sinkage solve.
+"""
+
+from __future__ import annotations
+
+import jax.numpy as jnp
+
+__all__ = ["ContactModel"]
+
+
+class ContactModel:
+    """Base class of every contact model (Wong-Reece, Miszklevitz, the track)."""
+
+    #: True when :meth:`steady_state` is closed-form and replaces the sinkage solve
+    closed_form: bool = False
+
+    def forces(self, soil, gear, sinkage, slip, rule=None, *, previous_sinkage=None):
+        """Soil forces at a given sinkage z0 [m] and slip i [-] (a
+        :class:`jaxterra.forces.WheelForces`). ``rule`` is the static quadrature rule on each
+        piece of the patch (``None``: the model's default); ``previous_sinkage`` the rut of a
+        previous pass [m], for models that support it."""
+        raise NotImplementedError(f"{type(self).__name__} must implement forces()")
+
+    def vertical_force(self, soil, gear, sinkage, slip, rule=None, **kwargs):
+        """W [N] only (what the sinkage solve evaluates; override when cheaper)."""
+        return self.forces(soil, gear, sinkage, slip, rule, **kwargs).vertical_force
+
+    def rut_depth(self, soil, gear, sinkage, slip=0.0):
+        """Depth of the rut left behind [m]: the sinkage unless the model says otherwise."""
+        return jnp.asarray(sinkage)
+
+    def steady_state(self, soil, gear, load, slip, **options):  # pragma: no cover - optional
+        """Closed-form operating point (only where ``closed_form`` is True)."""
+        raise NotImplementedError(f"{type(self).__name__} has no closed-form steady state")
