@@ -26,7 +26,8 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from .soil import check_range
+from ._checks import check_range
+from .laws.shear import mobilised
 
 __all__ = [
     "penetro_shear_stresses",
@@ -326,7 +327,7 @@ class ShearTestFit:
 
 def _shear_residuals(theta, j, sigma, tau):
     c, tan_phi, log_k = theta
-    return tau - (c + sigma * tan_phi) * (-jnp.expm1(-j / jnp.exp(log_k)))
+    return tau - (c + sigma * tan_phi) * mobilised(j / jnp.exp(log_k))
 
 
 @jax.jit

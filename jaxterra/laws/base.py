@@ -35,10 +35,16 @@ from .._pytree import pytree_dataclass
 
 __all__ = ["PressureSinkageLaw", "ShearLaw", "law", "law_parameters"]
 
-# 16-point Gauss-Legendre rule on [0, 1] for the generic work and mean integrals
-_GL_X, _GL_W = np.polynomial.legendre.leggauss(16)
-_GL_X = tuple(0.5 * (_GL_X + 1.0))
-_GL_W = tuple(0.5 * _GL_W)
+# The generic work and mean integrals: an 8-point Gauss-Legendre rule on each of five pieces of
+# [0, 1] graded towards 0 (edges 0, 3^-4, ..., 1/3, 1), where power laws with n < 1 and
+# saturating shear curves change fastest: 40 evaluations; measured relative error (float64)
+# 3.5e-7 for z^0.5, 1.7e-6 for z^0.3, 4e-11 for tanh(j/K) and 1 - exp(-j/K) up to j = 40 K,
+# 1e-6 at j = 1e3 K.
+_X8, _W8 = np.polynomial.legendre.leggauss(8)
+_EDGES = (0.0, 3.0**-4, 3.0**-3, 3.0**-2, 3.0**-1, 1.0)
+_GL_X = tuple(float(a + (b - a) * 0.5 * (x + 1.0))
+              for a, b in zip(_EDGES[:-1], _EDGES[1:]) for x in _X8)
+_GL_W = tuple(float((b - a) * 0.5 * w) for a, b in zip(_EDGES[:-1], _EDGES[1:]) for w in _W8)
 
 
 def law(cls):
@@ -52,7 +58,7 @@ def law_parameters(obj) -> tuple[str, ...]:
 
 
 def _gauss(f, upper):
-    """Integral of f over [0, upper] by a 16-point Gauss-Legendre rule (nodes on a new axis)."""
+    """Integral of f over [0, upper] by the graded 40-point rule above."""
     upper = jnp.asarray(upper)
     total = 0.0
     for x, w in zip(_GL_X, _GL_W):

@@ -40,7 +40,7 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from .._math import safe_pow, safe_sqrt
+from ..contact.geometry import entry_angle
 from ..contact.miszklevitz import LocalTerrain, reload_modulus
 from ..soil import Soil, check_range, is_concrete
 
@@ -156,20 +156,41 @@ def _interp(values, i, t):
     return values[i] * (1.0 - t) + values[i + 1] * t
 
 
-def _soil_table(terrain: Terrain):
-    """(N, 7) per-node soil values: c, phi, k_c, k_phi, n, K, reload modulus."""
+@jax.tree_util.register_dataclass
+@dataclasses.dataclass(frozen=True)
+class SoilTable:
+    """Per-node soil values: ``values`` (N, m) holds every leaf of the terrain's soil (its laws'
+    parameters included) and, last, the reload modulus; ``structure`` rebuilds a Soil."""
+
+    values: Any
+    structure: Any = dataclasses.field(metadata=dict(static=True))
+
+    def __getitem__(self, index):
+        return self.values[index]
+
+    def soil(self, row) -> Soil:
+        """The Soil of one row (or of rows stacked on a leading axis: a batch of soils), with
+        ``k_unload`` the reload modulus of :func:`jaxterra.contact.miszklevitz.reload_modulus`."""
+        row = jnp.asarray(row)
+        leaves = [row[..., k] for k in range(row.shape[-1] - 1)]
+        soil = jax.tree_util.tree_unflatten(self.structure, leaves)
+        return dataclasses.replace(soil, k_unload=row[..., -1])
+
+
+def _soil_table(terrain: Terrain) -> SoilTable:
+    """The :class:`SoilTable` of a terrain (every soil leaf, then the reload modulus)."""
     s = terrain.soil
     n = terrain.size
-    cols = [s.c, s.phi, s.k_c, s.k_phi, s.n, s.K, reload_modulus(s.k_unload)]
-    return jnp.stack([jnp.broadcast_to(jnp.asarray(c, dtype=jnp.result_type(float)), (n,))
-                      for c in cols], axis=-1)
+    leaves, structure = jax.tree_util.tree_flatten(s)
+    cols = [*leaves, reload_modulus(s.k_unload)]
+    values = jnp.stack([jnp.broadcast_to(jnp.asarray(c, dtype=jnp.result_type(float)), (n,))
+                        for c in cols], axis=-1)
+    return SoilTable(values, structure)
 
 
-def soil_at(table, i, t) -> Soil:
+def soil_at(table: SoilTable, i, t) -> Soil:
     """The soil interpolated at (index, fraction) from a :func:`_soil_table` (a traced Soil)."""
-    row = table[i] * (1.0 - t) + table[i + 1] * t
-    return Soil(c=row[0], phi=row[1], k_c=row[2], k_phi=row[3], n=row[4], K=row[5],
-                k_unload=row[6])
+    return table.soil(table[i] * (1.0 - t) + table[i + 1] * t)
 
 
 def local_terrain(terrain: Terrain, table, current, hub_x, hub_z, radius):
@@ -198,7 +219,7 @@ def local_terrain(terrain: Terrain, table, current, hub_x, hub_z, radius):
     # entry point on the original line (as in wheel_soil_forces) for the rut depth ahead
     cg = jnp.cos(slope_o)
     pen = r - (hub_z - zo) * cg
-    a_o = 2.0 * jnp.arcsin(jnp.minimum(safe_sqrt(pen / (2.0 * r)), 1.0))
+    a_o = entry_angle(r, pen)
     psi1 = slope_o - 0.5 * math.pi + a_o
     i_e, t_e = _locate(terrain, hub_x + r * jnp.cos(psi1))
     rut_ahead = jnp.maximum(_interp(orig, i_e, t_e) - _interp(current, i_e, t_e), 0.0)
@@ -259,12 +280,12 @@ def press(terrain: Terrain, table, current, hub_old, hub_new, gear, slope=0.0, *
     zb = zb0 + (zb1 - zb0) * frac
     zo = terrain.original[gi]
     rows = table[gi]
-    k = rows[:, 2] / b + rows[:, 3]
-    n_exp = rows[:, 4]
-    p = k * safe_pow(zo - zb, n_exp)
+    soil = table.soil(rows)  # one soil per crossed node
+    law = soil.pressure_sinkage
+    p = law(soil, b, zo - zb)
     if hasattr(gear, "inflation_pressure"):
         p_lim = gear.inflation_pressure + getattr(gear, "carcass_pressure", 0.0)
         p = jnp.minimum(p, p_lim)
-        zb = jnp.maximum(zb, zo - safe_pow(p_lim / k, 1.0 / n_exp))
-    new = jnp.minimum(current[gi], zb + p / rows[:, 6])
+        zb = jnp.maximum(zb, zo - law.sinkage(soil, b, p_lim))
+    new = jnp.minimum(current[gi], zb + p / rows[:, -1])
     return current.at[jnp.where(crossed, gi, n)].set(new, mode="drop")
