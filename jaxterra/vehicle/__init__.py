@@ -1,7 +1,7 @@
 """Planar vehicle dynamics on deformable, rutting terrain (Miszklevitz 1973).
 
-- :class:`Vehicle` and :func:`m151a1` (parameters), :class:`Powertrain` (engine map, gears,
-  shifts);
+- :class:`Vehicle`, :func:`m151a1` and :func:`seed_vehicle` (parameters), :class:`Powertrain`
+  (engine map, gears, shifts);
 - :class:`Terrain` (profile with original and current heights, soil along x, ruts);
 - :class:`VehicleState`, :func:`derivatives` (equations of motion, eqs. 94-99);
 - :func:`rk4_step`, :func:`hamming_step`, :func:`integrate` (fixed-step integrators);
@@ -22,6 +22,7 @@ from .params import GRAVITY as GRAVITY
 from .params import Vehicle as Vehicle
 from .params import m151a1 as m151a1
 from .params import seed_soil as seed_soil
+from .params import seed_vehicle as seed_vehicle
 from .powertrain import Powertrain as Powertrain
 from .simulate import Trajectory as Trajectory
 from .simulate import rest_state as rest_state
@@ -43,6 +44,7 @@ __all__ = [
     "Vehicle",
     "m151a1",
     "seed_soil",
+    "seed_vehicle",
     "Powertrain",
     "Trajectory",
     "rest_state",

@@ -27,6 +27,26 @@ is eq. (99):
     (I_w + I_e G^2) d omega/dt = T - n_w (M_tau,1 + M_tau,2),
 with G the total gear ratio, I_e the engine inertia and n_w the wheels per axle.
 
+Readings of the seed (its OCR is damaged; the validation runs are Tables 2-3 of [1]):
+
+- Pitch moment of the soil forces: they act at the axle, plus the drive-torque reaction on the
+  hull (exact for a wheel whose normal stresses are radial). Eqs. (27), (38) of [1] instead give
+  the X components arms to the rim (r cos alpha) and eq. (96)'s sign of M_W is illegible; the
+  three readings (rim arms for the normal stress only; for both, with or without the drive
+  reaction) move the 3 s velocities of the five runs by at most 8 in/s on the 2 cm grid and
+  none removes the stall at 20 %, so the exact form is kept.
+- Rear wheel (eqs. 45-48, Fig. 13): its parabola starts at the theoretical entry on the
+  ORIGINAL profile and ends at the actual exit on the current one, as for the front wheel;
+  its peak is capped by elastic reloading of the rut (:mod:`jaxterra.miszklevitz`).
+- Powertrain (section IV.C; the seed prints no vehicle data): full throttle, shifts by engine
+  speed. On the seed's soil every run is traction-limited: the drive torque exceeds the largest
+  shear moment (about r W tan phi) in first and second gear, the wheels spin up (slip 0.85-1)
+  and the engine settles in third where its torque meets that moment. The map sets the wheel
+  spin, not the thrust.
+- Suspension damping (not given): see :func:`jaxterra.vehicle.seed_vehicle`. An under-damped
+  wheel heave makes the wheels hop on the plastic soil, which is what made the model stall on
+  the 20 % slope.
+
 References
 ----------
 .. [1] Miszklevitz, S. L. (1973). Davidson Laboratory report R-1689, sections III.B and III.H.

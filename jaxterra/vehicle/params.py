@@ -37,7 +37,8 @@ import numpy as np
 from ..soil import INCH, POUND_FORCE, check_range, is_concrete
 from .powertrain import RPM, Powertrain
 
-__all__ = ["Vehicle", "m151a1", "GRAVITY", "seed_soil", "SEED_K_C", "SEED_K_UNLOAD"]
+__all__ = ["Vehicle", "m151a1", "GRAVITY", "seed_soil", "seed_vehicle", "SEED_K_C",
+           "SEED_K_UNLOAD", "SEED_DAMPING"]
 
 #: standard gravity [m/s^2]
 GRAVITY = 9.80665
@@ -196,6 +197,9 @@ def m151a1(*, flexible: bool = False) -> Vehicle:
 
 
 
+#: suspension damping [N s/m] per axle of the seed's validation runs: not given in the seed;
+#: chosen with the soil values below by fitting Tables 2 and 3 together (see seed_vehicle).
+SEED_DAMPING = 3.0e4
 #: k_c [lb/in^2] of the seed's validation soil: illegible in the seed; chosen (see seed_soil).
 SEED_K_C = 20.0
 #: rebound/reload modulus k_u [N/m^3] of the validation soil: not given in the seed; chosen.
@@ -206,9 +210,10 @@ def seed_soil(k_phi=40.0):
     """The soil of Miszklevitz's validation runs (section V), in SI.
 
     c = 0, n = 1, K = 0.2 in, tan(phi) = 0.28 (as read in the OCR), k_phi [lb/in^3] given (30,
-    40 or 50 in the seed). Not in the seed, chosen by fitting the k_phi = 40, 15 % run alone
-    (``tests/test_vehicle_validation.py`` says how): k_c = :data:`SEED_K_C` lb/in^2 and the
-    rebound modulus k_u = :data:`SEED_K_UNLOAD` N/m^3.
+    40 or 50 in the seed). Not in the seed, chosen by fitting (``tests/test_vehicle_validation.py``
+    says how): k_c = :data:`SEED_K_C` lb/in^2 and the rebound modulus k_u =
+    :data:`SEED_K_UNLOAD` N/m^3, first against the k_phi = 40, 15 % run alone; kept when the
+    suspension damping of :func:`seed_vehicle` was fitted to all five runs.
 
     Parameters
     ----------
@@ -219,3 +224,28 @@ def seed_soil(k_phi=40.0):
     return Soil(c=0.0, phi=math.atan(0.28), k_c=SEED_K_C * POUND_FORCE / INCH**2,
                 k_phi=k_phi * POUND_FORCE / INCH**3, n=1.0, K=0.2 * INCH,
                 k_unload=SEED_K_UNLOAD)
+
+
+def seed_vehicle(*, flexible: bool = False) -> Vehicle:
+    """The vehicle of Miszklevitz's validation runs: :func:`m151a1` with damped wheel heave.
+
+    The seed gives the suspension as "a spring and damper system" (section III.A) with no
+    numbers, and expects "nearly equal wheel sinkages" on a uniform slope (section III.B). With
+    the 6 kN s/m per axle of :func:`m151a1` (a road vehicle's shock absorbers) the wheels hop on
+    the plastic, stiffly reloading soil (k_u = :data:`SEED_K_UNLOAD`): the axle loads swing by
+    +-40 % at 10-15 Hz, each hop presses a fresh dent, and the drawbar pull per unit load then
+    depends on the speed (about 0.18 near 100 in/s, 0.15 below 35 in/s and at rest), and on the
+    rut grid (the 3 s velocities change by 10-15 in/s from a 2 cm to a 1 cm grid). The seed's
+    velocities imply a soil force along the slope that hardly varies from 15 % to 20 % (1,660 to
+    1,710 N for the 15/17.5/20 % runs after the 1.5 s transient), as quasi-static wheels give.
+    Damping the heave by :data:`SEED_DAMPING` N s/m per axle (fitted: 2, 2.5, 3, 4, 6 x 10^4
+    tried against all five runs of Tables 2 and 3 on a 1 cm grid, 3 x 10^4 best) removes the hop:
+    sinkages steady, results within 3.5 in/s of a 5 mm grid. It is about twice critical for the
+    wheel-hop mode, so it stands for the seed's (unknown) heave behaviour, not for a real
+    jeep's shock absorbers.
+
+    Parameters
+    ----------
+    flexible : as for :func:`m151a1`
+    """
+    return m151a1(flexible=flexible).replace(damping=np.array([SEED_DAMPING, SEED_DAMPING]))
