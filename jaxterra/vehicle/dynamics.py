@@ -43,9 +43,9 @@ Readings of the seed (its OCR is damaged; the validation runs are Tables 2-3 of 
   shear moment (about r W tan phi) in first and second gear, the wheels spin up (slip 0.85-1)
   and the engine settles in third where its torque meets that moment. The map sets the wheel
   spin, not the thrust.
-- Suspension damping (not given): see :func:`jaxterra.vehicle.seed_vehicle`. An under-damped
-  wheel heave makes the wheels hop on the plastic soil, which is what made the model stall on
-  the 20 % slope.
+- Suspension damping (not given): see :func:`jaxterra.vehicle.seed_vehicle`. With an
+  under-damped wheel heave the wheels hop on the plastic soil and the mean pull rises with
+  speed, which is what made the model stall on the 20 % slope.
 
 References
 ----------

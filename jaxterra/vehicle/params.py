@@ -232,17 +232,18 @@ def seed_vehicle(*, flexible: bool = False) -> Vehicle:
     The seed gives the suspension as "a spring and damper system" (section III.A) with no
     numbers, and expects "nearly equal wheel sinkages" on a uniform slope (section III.B). With
     the 6 kN s/m per axle of :func:`m151a1` (a road vehicle's shock absorbers) the wheels hop on
-    the plastic, stiffly reloading soil (k_u = :data:`SEED_K_UNLOAD`): the axle loads swing by
-    +-40 % at 10-15 Hz, each hop presses a fresh dent, and the drawbar pull per unit load then
-    depends on the speed (about 0.18 near 100 in/s, 0.15 below 35 in/s and at rest), and on the
-    rut grid (the 3 s velocities change by 10-15 in/s from a 2 cm to a 1 cm grid). The seed's
-    velocities imply a soil force along the slope that hardly varies from 15 % to 20 % (1,660 to
-    1,710 N for the 15/17.5/20 % runs after the 1.5 s transient), as quasi-static wheels give.
-    Damping the heave by :data:`SEED_DAMPING` N s/m per axle (fitted: 2, 2.5, 3, 4, 6 x 10^4
-    tried against all five runs of Tables 2 and 3 on a 1 cm grid, 3 x 10^4 best) removes the hop:
-    sinkages steady, results within 3.5 in/s of a 5 mm grid. It is about twice critical for the
-    wheel-hop mode, so it stands for the seed's (unknown) heave behaviour, not for a real
-    jeep's shock absorbers.
+    the plastic, stiffly reloading soil (k_u = :data:`SEED_K_UNLOAD`; on the 20 % slope the axle
+    loads swing by up to +-45 %), and the mean drawbar pull per unit load rises with speed
+    (about 0.15 below 35 in/s, 0.18 at 90-110 in/s): a vehicle that slows loses pull, so the
+    steeper runs run away to a stall (the 20 % run rolled back), and the result hangs on the rut
+    grid (3 s velocities up to 13 in/s apart between a 2 cm and a 1 cm grid). The seed's
+    velocities instead imply, for this vehicle's mass, a soil force along the slope that hardly
+    varies from 15 % to 20 % (1,660 to 1,710 N after the 1.5 s transient). Damping the heave by
+    :data:`SEED_DAMPING` N s/m per axle (fitted: 2, 2.5, 3, 4, 6 x 10^4 tried against all five
+    runs of Tables 2 and 3 on a 1 cm grid, 3 x 10^4 best) makes the pull per unit load fall
+    with speed instead (about 0.19 at 35-55 in/s, 0.155 at 85 in/s), and the 3 s velocities
+    agree within 3.5 in/s with a 5 mm grid. It is about twice critical for the wheel-hop mode:
+    a stand-in for the seed's unknown heave behaviour, not a real jeep's shock absorbers.
 
     Parameters
     ----------
