@@ -33,7 +33,7 @@ Readings of the seed (its OCR is damaged; the validation runs are Tables 2-3 of 
   hull (exact for a wheel whose normal stresses are radial). Eqs. (27), (38) of [1] instead give
   the X components arms to the rim (r cos alpha) and eq. (96)'s sign of M_W is illegible; the
   three readings (rim arms for the normal stress only; for both, with or without the drive
-  reaction) move the 3 s velocities of the five runs by at most 8 in/s on the 2 cm grid and
+  reaction) move the 3 s velocities of the five runs by at most 5 in/s on the 2 cm grid and
   none removes the stall at 20 %, so the exact form is kept.
 - Rear wheel (eqs. 45-48, Fig. 13): its parabola starts at the theoretical entry on the
   ORIGINAL profile and ends at the actual exit on the current one, as for the front wheel;
