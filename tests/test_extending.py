@@ -167,3 +167,18 @@ def test_vehicle_runs_on_the_user_laws():
     z_plain = float(plain.state.z[-1])
     z_stiff = float(stiff.state.z[-1])
     assert np.isfinite(z_stiff) and z_stiff > z_plain  # the hull rides higher on stiffer soil
+
+
+def test_readme_extending_examples_run():
+    import pathlib
+    import re
+
+    text = (pathlib.Path(__file__).resolve().parent.parent / "README.md").read_text()
+    section = text[text.index("## Extending jaxterra"):]
+    section = section[:section.index("\n## ", 5)]
+    blocks = re.findall(r"```python\n(.*?)```", section, re.S)
+    assert len(blocks) == 2
+    ns = {}
+    for block in blocks:
+        exec(block, ns)  # noqa: S102 - the README's own examples
+        assert jt.status.describe(ns["op"].status) == "converged"

@@ -128,19 +128,27 @@ def _code_lines(path):
                 and isinstance(body[0].value.value, str):
             doc_lines.update(range(body[0].lineno, body[0].end_lineno + 1))
     lines = path.read_text().splitlines()
-    return [(i + 1, ln.split("#")[0]) for i, ln in enumerate(lines) if i + 1 not in doc_lines]
+    strings = re.compile(r'"[^"]*"|\'[^\']*\'')  # messages may name a law
+    return [(i + 1, strings.sub("", ln.split("#")[0])) for i, ln in enumerate(lines)
+            if i + 1 not in doc_lines]
+
+
+# Upadhyaya & Wulfsohn's empirical traction equation a (1 - exp(-c i)) is a regression of the
+# paper, not a shear law
+EXEMPT = {"empirical.py"}
 
 
 @pytest.mark.parametrize("what, pattern, home", [
     ("Bekker's modulus k_c/b + k_phi", r"k_c\s*/\s*\w+\s*\+\s*\w*k_phi", "laws/pressure_sinkage.py"),
-    ("the Janosi-Hanamoto factor", r"expm1\(\s*-", "laws/shear.py"),
+    ("the Janosi-Hanamoto factor", r"expm1\(", "laws/shear.py"),
     ("the entry angle", r"arcsin\(", "contact/geometry.py"),
     ("the mapping of rule nodes onto a patch", r"\bh\s*\*\s*t\b|\bspan\s*\*\s*u\b",
      "quadrature.py"),
 ])
 def test_each_law_and_mapping_is_written_once(what, pattern, home):
     found = [f"{p.relative_to(PKG)}:{n}" for p in PKG.rglob("*.py")
-             for n, line in _code_lines(p) if re.search(pattern, line)]
+             for n, line in _code_lines(p) if re.search(pattern, line)
+             and str(p.relative_to(PKG)) not in EXEMPT]
     elsewhere = [f for f in found if not f.startswith(home)]
     assert found, f"{what} not found in jaxterra/{home}"
     assert not elsewhere, f"{what} is written again at {elsewhere}"

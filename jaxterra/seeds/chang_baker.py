@@ -45,21 +45,6 @@ from ..contact.track import (
 )
 from ..fit import MeasuredTest, fit_batch
 from ..soil import INCH, POUND_FORCE, Soil
-from .chang_baker_penetro_shear import (
-    circular_cohesion_ratio,
-    circular_friction_ratio,
-    circular_plate_forces,
-    developed_friction,
-    motion_ratio,
-    rectangular_cohesion_ratio,
-    rectangular_contact_pressure,
-    rectangular_contact_shear,
-    rectangular_friction_ratio,
-    rectangular_frictionless_pressure,
-    true_cohesion,
-    true_friction,
-    wedge_angle,
-)
 
 __all__ = [
     "m113_track",
@@ -75,20 +60,6 @@ __all__ = [
     "M113_WIDTH_IN",
     "CONDITIONS",
     "DEVICES",
-    # the slip-sinkage analyses (chang_baker_penetro_shear)
-    "wedge_angle",
-    "rectangular_contact_pressure",
-    "rectangular_contact_shear",
-    "rectangular_friction_ratio",
-    "rectangular_cohesion_ratio",
-    "rectangular_frictionless_pressure",
-    "circular_plate_forces",
-    "circular_friction_ratio",
-    "circular_cohesion_ratio",
-    "developed_friction",
-    "motion_ratio",
-    "true_friction",
-    "true_cohesion",
 ]
 
 #: M113 track contact length [in] (Fig. 7 of [1]_; OCR "L = 10. in", 105-106 in for the M113)
