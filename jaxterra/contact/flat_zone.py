@@ -2,9 +2,10 @@
 
 A pneumatic tire cannot press on the soil harder than its limit pressure P' = Pi + Pc (inflation
 plus carcass pressure). Following Miszklevitz (1973) [1], eqs. (58)-(69), the tire is first
-placed as a rigid rim at its "theoretical" sinkage z_TH (the axle sits r - z_TH above the undisturbed surface). Where the rigid-wheel normal stress would
-exceed P' the tire flattens: that *flat zone* carries the uniform pressure P', and outside it the
-rigid-wheel stresses hold. The soil under the flat zone sinks only as far as the soil's law allows
+placed as a rigid rim at its "theoretical" sinkage z_TH (the axle sits r - z_TH above the
+undisturbed surface). Where the rigid-wheel normal stress would exceed P' the tire flattens:
+that *flat zone* carries the uniform pressure P', and outside it the rigid-wheel stresses hold.
+The soil under the flat zone sinks only as far as the soil's law allows
 under P',
 
     z_P = (P' / k)^(1/n),   k = k_c / b + k_phi,                      (Bekker, eq. 1 of [2])

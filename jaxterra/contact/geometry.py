@@ -12,7 +12,7 @@ import jax.numpy as jnp
 
 from .._math import safe_div
 
-__all__ = ["entry_angle", "rear_to_front", "front_to_rear", "sincos"]
+__all__ = ["entry_angle", "rear_to_front", "front_to_rear", "sincos", "vers_xms"]
 
 
 def entry_angle(radius, sinkage):
@@ -61,3 +61,27 @@ def rear_to_front(theta, theta1, theta_m, theta2):
 def front_to_rear(theta_f, theta1, theta_m, theta2):
     """Rear angle whose equivalent front angle is theta_f (inverse of :func:`rear_to_front`)."""
     return theta2 + safe_div(theta1 - theta_f, theta1 - theta_m) * (theta_m - theta2)
+
+
+# 1 - cos x = x^2 sum_k (-1)^k x^(2k) / (2k+2)!  and  x - sin x = x^3 sum_k (-1)^k x^(2k) / (2k+3)!:
+# in float32 10 terms each (truncation below 1e-9 relative on |x| <= pi), the same cost as the
+# sine and cosine they replace; x - sin x in float64 with 14 terms (below 1e-16 on |x| <= pi)
+_VERS_COEFFS = tuple((-1.0) ** k / math.factorial(2 * k + 2) for k in range(10))
+_XMS_COEFFS = tuple((-1.0) ** k / math.factorial(2 * k + 3) for k in range(10))
+_XMS_COEFFS_64 = tuple((-1.0) ** k / math.factorial(2 * k + 3) for k in range(14))
+
+
+def vers_xms(x):
+    """(1 - cos x, x - sin x) for |x| <= pi, both without cancellation at small x.
+
+    Differences of these between two angles of a patch are what the stresses need: the rim's
+    depth below its entry surface, r (cos theta - cos theta1) = r (vers theta1 - vers theta),
+    and the shear displacement's (theta1 - theta) - (sin theta1 - sin theta) =
+    xms theta1 - xms theta; written with cosines and sines they cancel (in float32, cos theta1
+    rounds to 1 at z0/r below about 1e-7). cos x = 1 - vers x, sin x = x - xms x.
+    """
+    x2 = x * x
+    if jnp.result_type(x) == jnp.float64:
+        h = jnp.sin(0.5 * x)
+        return 2.0 * h * h, x * x2 * _horner(_XMS_COEFFS_64, x2)
+    return x2 * _horner(_VERS_COEFFS, x2), x * x2 * _horner(_XMS_COEFFS, x2)

@@ -21,8 +21,8 @@ The patch is integrated in pieces, [theta2, theta_m] and [theta_m, theta1] (the 
 kink at theta_m), with the static quadrature rule on each piece; by default a third break at the
 shear-reversal angle of a braked wheel (:func:`shear_reversal_angle`, where j changes sign and,
 with a small K, tau swings from +strength to -strength over a narrow band). A flexible tire adds
-the flat zone of :mod:`jaxterra.contact.flat_zone` (two more break points), a second pass on a rut adds the
-break where the reloading law meets the virgin loading law.
+the flat zone of :mod:`jaxterra.contact.flat_zone` (two more break points), a second pass on a
+rut adds the break where the reloading law meets the virgin loading law.
 
 Second pass on a rut (multi-pass): a first pass left a rut of maximum sinkage z_u (below the
 original surface) under the pressure p_u = p(z_u). The soil then rebounds by p_u / k_u
@@ -59,7 +59,7 @@ from ..laws.pressure_sinkage import unloading
 from ..quadrature import DEFAULT_PATCH_RULE, Rule
 from . import flat_zone as _tire
 from .base import ContactModel
-from .geometry import entry_angle, front_to_rear, rear_to_front, sincos
+from .geometry import entry_angle, front_to_rear, rear_to_front, vers_xms
 
 __all__ = ["WongReece", "wong_reece_stresses", "wheel_forces", "entry_angle", "rut_floor",
            "previous_pressure", "shear_reversal_angle"]
@@ -72,8 +72,8 @@ def _e(x):
 
 
 def previous_pressure(soil, gear, previous_sinkage):
-    """p_u = p(z_u) [Pa] (``soil.pressure_sinkage``), the pressure a previous pass reached at its maximum sinkage z_u [m]
-    (capped at P' = Pi + Pc for a tire)."""
+    """p_u = p(z_u) [Pa] (``soil.pressure_sinkage``), the pressure a previous pass reached at
+    its maximum sinkage z_u [m] (capped at P' = Pi + Pc for a tire)."""
     p = soil.pressure_sinkage(soil, gear.width, jnp.asarray(previous_sinkage))
     if isinstance(gear, FlexibleTire):
         p = jnp.minimum(p, gear.limit_pressure)
@@ -112,8 +112,8 @@ class _Patch:
     p_prev: object
     k_unload: object
     front_breaks: tuple  # extra break angles in [theta_m, theta1]
-    cos1: object  # cos(theta1)
-    sin1: object  # sin(theta1)
+    vers1: object  # 1 - cos(theta1)
+    xms1: object  # theta1 - sin(theta1)
     flat_front: object = None  # tire flat zone [flat_back, flat_front] (None: rigid)
     flat_back: object = None
 
@@ -146,16 +146,16 @@ def _make_patch(dist, soil, gear, sinkage, slip, previous_sinkage=None):
         breaks.append(_tire.flat_zone_front_angle(r, theta1, theta_m,
                                                   jnp.maximum(z_prev - floor, 0.0)))
     fields = (r, b, theta1, theta_m, theta2, jnp.asarray(slip), soil, floor, cap, z_prev, p_prev,
-              k_unload, tuple(breaks), jnp.cos(theta1), jnp.sin(theta1), flat_front, flat_back)
+              k_unload, tuple(breaks), *vers_xms(theta1), flat_front, flat_back)
     # Per-point values are computed once: without the barrier XLA fuses them into the per-node
     # loops and recomputes arcsin, sin, cos and tan at every node (several times slower).
     fields = jax.lax.optimization_barrier(fields)
     return _Patch(*fields)
 
 
-def _sigma_front(p: _Patch, cos_theta):
-    """Normal stress at a front angle with cosine cos_theta (trailing node axis)."""
-    local = _e(p.radius) * (cos_theta - _e(p.cos1))  # sinkage below the entry surface
+def _sigma_front(p: _Patch, vers_theta):
+    """Normal stress at the front angle theta with versine 1 - cos theta (per node)."""
+    local = _e(p.radius) * (_e(p.vers1) - vers_theta)  # r (cos theta - cos theta1)
     law = p.soil.pressure_sinkage
     if p.z_prev is None:
         sigma = law(p.soil, p.width, local, p.slip)
@@ -170,27 +170,29 @@ def _sigma_front(p: _Patch, cos_theta):
     return sigma
 
 
-def _stresses(p: _Patch, theta, rear, cos_theta=None, sin_theta=None):
-    """sigma, tau at nodes theta; ``rear`` is a bool array or a Python bool (static piece)."""
+def _stresses(p: _Patch, theta, rear, vers_theta, xms_theta):
+    """sigma, tau at nodes theta (with 1 - cos theta and theta - sin theta, see
+    :func:`jaxterra.contact.geometry.vers_xms`); ``rear`` is a bool array or a Python bool
+    (static piece)."""
     theta1 = _e(p.theta1)
-    if cos_theta is None:
-        sin_theta, cos_theta = sincos(theta)
     if rear is False:
-        cos_eq = cos_theta
+        vers_eq = vers_theta
     else:
-        cos_eq = sincos(rear_to_front(theta, theta1, _e(p.theta_m), _e(p.theta2)))[1]
+        vers_eq = vers_xms(rear_to_front(theta, theta1, _e(p.theta_m), _e(p.theta2)))[0]
         if rear is not True:
-            cos_eq = jnp.where(rear, cos_eq, cos_theta)
-    sigma = _sigma_front(p, cos_eq)
-    # j = r [(theta1 - theta) - (1 - i)(sin theta1 - sin theta)]  (shear displacement)
-    j = _e(p.radius) * ((theta1 - theta) - (1.0 - _e(p.slip)) * (_e(p.sin1) - sin_theta))
+            vers_eq = jnp.where(rear, vers_eq, vers_theta)
+    sigma = _sigma_front(p, vers_eq)
+    # j = r [(theta1 - theta) - (1 - i)(sin theta1 - sin theta)]  (shear displacement),
+    #   = r [i (theta1 - theta) + (1 - i)(xms theta1 - xms theta)], which does not cancel
+    slip = _e(p.slip)
+    j = _e(p.radius) * (slip * (theta1 - theta) + (1.0 - slip) * (_e(p.xms1) - xms_theta))
     if p.flat_front is not None:
         # On a tire's flat zone the tread moves along the chord: dj = i r cos(theta) dtheta
         # (as under a track, j = i x) instead of the rim's r [1 - (1 - i) cos(theta)] dtheta, so
         # the rim's extra r (1 - cos theta) dtheta over [max(theta, theta_b), theta_f] comes off.
         lo = jnp.clip(theta, _e(p.flat_back), _e(p.flat_front))
         front = _e(p.flat_front)
-        j = j - _e(p.radius) * ((front - lo) - (sincos(front)[0] - sincos(lo)[0]))
+        j = j - _e(p.radius) * (vers_xms(front)[1] - vers_xms(lo)[1])
     tau = p.soil.shear(p.soil, sigma, j)  # Janosi-Hanamoto by default, odd in j
     return sigma, tau
 
@@ -269,15 +271,16 @@ def _nodes(p: _Patch, rule: Rule, split_reversal: bool = True):
 def _integrate(p: _Patch, rule: Rule, need_all: bool = True, split_reversal: bool = True):
     """r b ∫ ... over the patch: returns (W, DP, T, thrust)."""
     x, w, rear = _nodes(p, rule, split_reversal)
-    sx, cx = sincos(x)
+    vx, mx = vers_xms(x)
+    cx, sx = 1.0 - vx, x - mx
     if isinstance(rear, tuple):  # static mask: the equivalent angle only on rear nodes
         n_rear = sum(rear)
-        sig_r, tau_r = _stresses(p, x[:n_rear], True, cx[:n_rear], sx[:n_rear])
-        sig_f, tau_f = _stresses(p, x[n_rear:], False, cx[n_rear:], sx[n_rear:])
+        sig_r, tau_r = _stresses(p, x[:n_rear], True, vx[:n_rear], mx[:n_rear])
+        sig_f, tau_f = _stresses(p, x[n_rear:], False, vx[n_rear:], mx[n_rear:])
         sigma = jnp.concatenate([sig_r, sig_f], axis=0)
         tau = jnp.concatenate([tau_r, tau_f], axis=0)
     else:
-        sigma, tau = _stresses(p, x, rear, cx, sx)
+        sigma, tau = _stresses(p, x, rear, vx, mx)
     W = jnp.sum(w * (sigma * cx + tau * sx), axis=0)
     DP = T = H = 0.0
     if need_all:
@@ -402,7 +405,7 @@ def wong_reece_stresses(soil, gear, theta, sinkage, slip, *, c1=0.43, c2=0.32, e
     dist = WongReece(c1=c1, c2=c2, exit_angle=exit_angle, c3=c3, c4=c4)
     p = _make_patch(dist, soil, gear, sinkage, slip, previous_sinkage)
     theta = jnp.asarray(theta)
-    sigma, tau = _stresses(p, theta, theta < _e(p.theta_m))
+    sigma, tau = _stresses(p, theta, theta < _e(p.theta_m), *vers_xms(theta))
     inside = (theta <= _e(p.theta1)) & (theta >= _e(p.theta2))
     return jnp.where(inside, sigma, 0.0), jnp.where(inside, tau, 0.0)
 
