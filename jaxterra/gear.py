@@ -16,15 +16,39 @@ from __future__ import annotations
 import dataclasses
 from typing import Any
 
+from ._checks import Range, check_fields, in_domain
 from ._pytree import pytree_dataclass
-from ._checks import check_range
 
-__all__ = ["RigidWheel", "FlexibleTire", "Track"]
+__all__ = ["RigidWheel", "FlexibleTire", "Track", "WHEEL_DOMAIN", "TIRE_DOMAIN", "TRACK_DOMAIN"]
+
+
+_POSITIVE_M = Range(lo=0.0, lo_open=True, unit="[m]")
+_PRESSURE = Range(lo=0.0, unit="[Pa]")
+#: documented domains of the gear fields (constructor checks and the solvers' traced masks)
+WHEEL_DOMAIN = {"radius": _POSITIVE_M, "width": _POSITIVE_M}
+TIRE_DOMAIN = {**WHEEL_DOMAIN, "inflation_pressure": _PRESSURE, "carcass_pressure": _PRESSURE}
+TRACK_DOMAIN = {"length": _POSITIVE_M, "width": _POSITIVE_M,
+                "sprocket_radius": Range(lo=0.0, unit="[m]")}
+
+
+class _Gear:
+    _DOMAIN: dict = {}
+
+    def __post_init__(self) -> None:
+        check_fields(type(self).__name__, self, self._DOMAIN)
+
+    def in_domain(self):
+        """Traced: True where every field is finite and in its documented domain."""
+        return in_domain(self, self._DOMAIN)
+
+    def replace(self, **changes: Any):
+        """A copy with some fields changed (validated like the constructor)."""
+        return dataclasses.replace(self, **changes)
 
 
 @pytree_dataclass
 @dataclasses.dataclass(frozen=True)
-class RigidWheel:
+class RigidWheel(_Gear):
     """A rigid cylindrical wheel.
 
     Parameters
@@ -35,19 +59,12 @@ class RigidWheel:
 
     radius: Any
     width: Any
-
-    def __post_init__(self) -> None:
-        check_range("RigidWheel", "radius", self.radius, lo=0.0, lo_open=True, unit="[m]")
-        check_range("RigidWheel", "width", self.width, lo=0.0, lo_open=True, unit="[m]")
-
-    def replace(self, **changes: Any) -> RigidWheel:
-        """A copy with some fields changed (validated like the constructor)."""
-        return dataclasses.replace(self, **changes)
+    _DOMAIN = WHEEL_DOMAIN
 
 
 @pytree_dataclass
 @dataclasses.dataclass(frozen=True)
-class FlexibleTire:
+class FlexibleTire(_Gear):
     """A pneumatic tire that flattens where the soil pressure would exceed P' = Pi + Pc.
 
     The soil under the tire cannot carry more than the limit pressure P' = inflation + carcass
@@ -65,28 +82,18 @@ class FlexibleTire:
     width: Any
     inflation_pressure: Any
     carcass_pressure: Any = 0.0
-
-    def __post_init__(self) -> None:
-        check_range("FlexibleTire", "radius", self.radius, lo=0.0, lo_open=True, unit="[m]")
-        check_range("FlexibleTire", "width", self.width, lo=0.0, lo_open=True, unit="[m]")
-        check_range("FlexibleTire", "inflation_pressure", self.inflation_pressure, lo=0.0,
-                    unit="[Pa]")
-        check_range("FlexibleTire", "carcass_pressure", self.carcass_pressure, lo=0.0,
-                    unit="[Pa]")
+    _DOMAIN = TIRE_DOMAIN
 
     @property
     def limit_pressure(self) -> Any:
         """P' = Pi + Pc, the largest soil pressure the tire can exert [Pa]."""
         return self.inflation_pressure + self.carcass_pressure
 
-    def replace(self, **changes: Any) -> FlexibleTire:
-        """A copy with some fields changed (validated like the constructor)."""
-        return dataclasses.replace(self, **changes)
 
 
 @pytree_dataclass
 @dataclasses.dataclass(frozen=True)
-class Track:
+class Track(_Gear):
     """A rigid track (or any flat, uniformly loaded traction element) on level soil.
 
     Parameters
@@ -102,17 +109,10 @@ class Track:
     width: Any
     sprocket_radius: Any = 0.0
     bulldozing: bool = dataclasses.field(default=True, metadata=dict(static=True))
-
-    def __post_init__(self) -> None:
-        check_range("Track", "length", self.length, lo=0.0, lo_open=True, unit="[m]")
-        check_range("Track", "width", self.width, lo=0.0, lo_open=True, unit="[m]")
-        check_range("Track", "sprocket_radius", self.sprocket_radius, lo=0.0, unit="[m]")
+    _DOMAIN = TRACK_DOMAIN
 
     @property
     def area(self):
         """Contact area A = b L [m^2]."""
         return self.length * self.width
 
-    def replace(self, **changes: Any) -> Track:
-        """A copy with some fields changed (validated like the constructor)."""
-        return dataclasses.replace(self, **changes)

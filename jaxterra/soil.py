@@ -45,15 +45,16 @@ import math
 from typing import Any
 
 import jax
+import jax.numpy as jnp
 import numpy as np
 
-from ._checks import check_range, is_concrete
+from ._checks import Range, check_fields, check_range, in_domain, is_concrete
 from ._pytree import pytree_dataclass
 from .laws.base import PressureSinkageLaw, ShearLaw
 from .laws.pressure_sinkage import Bekker, bekker_modulus
 from .laws.shear import JanosiHanamoto
 
-__all__ = ["Soil", "LB_PER_IN2_TO_PA", "INCH", "POUND_FORCE", "is_concrete"]
+__all__ = ["Soil", "SOIL_DOMAIN", "LB_PER_IN2_TO_PA", "INCH", "POUND_FORCE", "is_concrete"]
 
 #: one inch [m]
 INCH = 0.0254
@@ -61,6 +62,24 @@ INCH = 0.0254
 POUND_FORCE = 4.4482216152605
 #: one psi [Pa]
 LB_PER_IN2_TO_PA = POUND_FORCE / INCH**2
+
+
+#: the documented domain of every numeric field of :class:`Soil` (checked at construction for
+#: concrete values, and as a traced mask by every solver: outside it a result is INVALID)
+SOIL_DOMAIN = {
+    "c": Range(lo=0.0, unit="[Pa]"),
+    "phi": Range(lo=0.0, hi=math.pi / 2, hi_open=True, unit="[rad] (0 to 90 deg, 90 excluded)"),
+    "k_c": Range(unit="[N/m^(n+1)]"),
+    "k_phi": Range(unit="[N/m^(n+2)]"),
+    "n": Range(lo=0.0, lo_open=True, unit="[-]"),
+    "K": Range(lo=0.0, lo_open=True, unit="[m]"),
+    "k_c_reece": Range(unit="[-]"),
+    "k_phi_reece": Range(unit="[-]"),
+    "unit_weight": Range(lo=0.0, unit="[N/m^3]"),
+    "k_unload": Range(lo=0.0, unit="[N/m^3]"),
+    "n1": Range(unit="[-]"),
+    "slip_sinkage": Range(lo=-1.0, lo_open=True, unit="[-]"),
+}
 
 
 @pytree_dataclass
@@ -111,22 +130,20 @@ class Soil:
         if not isinstance(self.shear, ShearLaw):
             raise ValueError(f"Soil.shear = {self.shear!r} is not a shear law (a "
                              "jaxterra.laws.base.ShearLaw)")
-        check_range("Soil", "c", self.c, lo=0.0, unit="[Pa]")
-        check_range("Soil", "phi", self.phi, lo=0.0, hi=math.pi / 2, hi_open=True,
-                    unit="[rad] (0 to 90 deg, 90 excluded)")
-        check_range("Soil", "k_c", self.k_c, unit="[N/m^(n+1)]")
-        check_range("Soil", "k_phi", self.k_phi, unit="[N/m^(n+2)]")
-        check_range("Soil", "n", self.n, lo=0.0, lo_open=True, unit="[-]")
-        check_range("Soil", "K", self.K, lo=0.0, lo_open=True, unit="[m]")
-        check_range("Soil", "k_c_reece", self.k_c_reece, unit="[-]")
-        check_range("Soil", "k_phi_reece", self.k_phi_reece, unit="[-]")
-        check_range("Soil", "unit_weight", self.unit_weight, lo=0.0, unit="[N/m^3]")
-        check_range("Soil", "k_unload", self.k_unload, lo=0.0, unit="[N/m^3]")
-        check_range("Soil", "n1", self.n1, unit="[-]")
+        check_fields("Soil", self, SOIL_DOMAIN)
         if is_concrete(self.n) and is_concrete(self.n1):
             check_range("Soil", "n + n1", np.asarray(self.n, float) + np.asarray(self.n1, float),
                         lo=0.0, lo_open=True, unit="[-] (the exponent at full slip)")
-        check_range("Soil", "slip_sinkage", self.slip_sinkage, lo=-1.0, lo_open=True, unit="[-]")
+
+    def in_domain(self, width=None):
+        """Traced: True where every field is finite and in its documented domain
+        (:data:`SOIL_DOMAIN`, n + n1 > 0), where the laws accept the soil and, given a loading
+        width b [m], where the pressure-sinkage law is positive (Bekker: k_c/b + k_phi > 0)."""
+        ok = in_domain(self, SOIL_DOMAIN) & (self.n + self.n1 > 0)
+        ok = ok & self.pressure_sinkage.valid(self, width) & self.shear.valid(self)
+        for leaf in jax.tree_util.tree_leaves((self.pressure_sinkage, self.shear)):
+            ok = ok & jnp.isfinite(leaf)
+        return ok
 
     # ------------------------------------------------------------------ helpers
     def replace(self, **changes: Any) -> Soil:

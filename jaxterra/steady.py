@@ -52,6 +52,7 @@ from . import status as _status
 from ._checks import check_range
 from ._math import safe_div, safe_pow
 from .contact import ContactModel, default_model
+from .contact.base import check_inputs, inputs_valid
 from .contact.wong_reece import rut_floor
 from .operating_point import OperatingPoint
 from .quadrature import DEFAULT_PATCH_RULE, Rule
@@ -220,9 +221,8 @@ def _solve(soil, gear, load, slip, previous_sinkage, rtol, dynamic, static, rule
     dtype = jnp.result_type(*jax.tree_util.tree_leaves((soil, gear, load, slip)), float)
     load = jnp.asarray(load, dtype)
     slip = jnp.asarray(slip, dtype)
-    valid = (_all_finite(soil, gear, load, slip, previous_sinkage)
-             & (slip >= -1) & (slip <= 1) & (gear.radius > 0) & (gear.width > 0)
-             & (soil.n > 0) & (soil.K > 0))
+    valid = (_all_finite(soil, gear, load, slip, previous_sinkage, dynamic)
+             & (slip >= -1) & (slip <= 1) & inputs_valid(soil, gear, distribution))
     in_contact = load > 0
     load_s = jnp.where(valid & in_contact, load, 1.0)
     slip_s = jnp.where(valid, slip, 0.0)
@@ -358,6 +358,7 @@ def steady_state(soil, gear, load, slip, *, distribution=None,
     if getattr(model, "closed_form", False):
         return model.steady_state(soil, gear, load, slip)
     _validate(load, slip, previous_sinkage)
+    check_inputs("steady_state", soil, gear)
     dynamic, static = _partition(model)
     return _steady_jit(_floats(soil), _floats(gear), _floats(load), _floats(slip),
                        _floats(previous_sinkage), rtol, dynamic, static=static, rule=rule,
@@ -382,6 +383,7 @@ def performance_curve(soil, gear, load, slips, *, distribution=None,
     if getattr(model, "closed_form", False):
         return jax.vmap(lambda s: model.steady_state(soil, gear, load, s), out_axes=-1)(slips)
     _validate(load, slips, previous_sinkage)
+    check_inputs("performance_curve", soil, gear)
     dynamic, static = _partition(model)
     return _curve_jit(_floats(soil), _floats(gear), _floats(load), slips,
                       _floats(previous_sinkage), rtol, dynamic, static=static, rule=rule,

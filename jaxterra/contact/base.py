@@ -15,9 +15,13 @@ relying on the sinkage solve.
 
 from __future__ import annotations
 
+import jax
 import jax.numpy as jnp
+import numpy as np
 
-__all__ = ["ContactModel"]
+from .._checks import is_concrete
+
+__all__ = ["ContactModel", "inputs_valid", "check_inputs"]
 
 
 class ContactModel:
@@ -33,6 +37,11 @@ class ContactModel:
         previous pass [m], for models that support it."""
         raise NotImplementedError(f"{type(self).__name__} must implement forces()")
 
+    def valid(self):
+        """Traced mask: True where the model's own parameters are in its domain (default:
+        always; a model with coefficients overrides it)."""
+        return True
+
     def vertical_force(self, soil, gear, sinkage, slip, rule=None, **kwargs):
         """W [N] only (what the sinkage solve evaluates; override when cheaper)."""
         return self.forces(soil, gear, sinkage, slip, rule, **kwargs).vertical_force
@@ -44,3 +53,30 @@ class ContactModel:
     def steady_state(self, soil, gear, load, slip, **options):  # pragma: no cover - optional
         """Closed-form operating point (only where ``closed_form`` is True)."""
         raise NotImplementedError(f"{type(self).__name__} has no closed-form steady state")
+
+
+def inputs_valid(soil, gear, model=None):
+    """Traced mask of the whole documented domain: the soil's fields and laws (with the
+    pressure-sinkage law positive at the gear's width), the gear's fields and the contact
+    model's own coefficients. Solvers report INVALID where it is False."""
+    ok = soil.in_domain(gear.width)
+    if hasattr(gear, "in_domain"):
+        ok = ok & gear.in_domain()
+    if isinstance(model, ContactModel):
+        ok = ok & model.valid()
+    return ok
+
+
+def check_inputs(owner: str, soil, gear) -> None:
+    """Concrete check of what the constructors cannot see alone: the soil's pressure-sinkage
+    law at the gear's width (Bekker: k_c/b + k_phi > 0). Does nothing for traced values."""
+    leaves = jax.tree_util.tree_leaves((soil, gear.width))
+    if not all(is_concrete(x) for x in leaves):
+        return
+    ok = np.asarray(soil.pressure_sinkage.valid(soil, gear.width))
+    if not np.all(ok):
+        k = np.asarray(soil.k_c / np.asarray(gear.width) + soil.k_phi, dtype=float)
+        raise ValueError(f"{owner}: the soil's {type(soil.pressure_sinkage).__name__} law is not "
+                         f"positive at the gear width b = {gear.width!r} m (k_c/b + k_phi = "
+                         f"{k.ravel()[~ok.ravel()][0] if k.ndim else float(k):.6g} N/m^(n+2); "
+                         "it must be > 0)")

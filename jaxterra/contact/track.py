@@ -55,7 +55,7 @@ from ..gear import Track
 from ..laws.shear import track_factor as slip_factor
 from ..operating_point import OperatingPoint
 from ..soil import Soil
-from .base import ContactModel
+from .base import ContactModel, check_inputs, inputs_valid
 
 __all__ = [
     "Track",
@@ -171,9 +171,10 @@ def track_steady_state(soil: Soil, track: Track, load, slip) -> OperatingPoint:
     """
     check_range("track_steady_state", "load", load, lo=0.0, lo_open=True, unit="[N]")
     check_range("track_steady_state", "slip", slip, lo=-1.0, hi=1.0, unit="[-]")
+    check_inputs("track_steady_state", soil, track)
     load = jnp.asarray(load)
     slip = jnp.asarray(slip)
-    valid_in = (load > 0) & (jnp.abs(slip) <= 1.0)
+    valid_in = (load > 0) & (jnp.abs(slip) <= 1.0) & inputs_valid(soil, track)
     w = jnp.where(valid_in, load, 1.0)
     s = jnp.where(valid_in, slip, 0.0)
 

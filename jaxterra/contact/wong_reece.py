@@ -50,7 +50,7 @@ import math
 import jax
 import jax.numpy as jnp
 
-from .._checks import check_range
+from .._checks import Range, check_fields, in_domain
 from .._math import safe_div
 from .._pytree import pytree_dataclass
 from ..forces import WheelForces
@@ -291,6 +291,16 @@ def _integrate(p: _Patch, rule: Rule, need_all: bool = True, split_reversal: boo
     return rb * W, rb * DP, rb * p.radius * T, rb * H
 
 
+#: documented domains of the Wong-Reece coefficients
+WONG_REECE_DOMAIN = {
+    "c1": Range(lo=0.0, hi=1.0, unit="[-]"),
+    "c2": Range(lo=-1.0, hi=1.0, unit="[-]"),
+    "c3": Range(lo=0.0, hi=1.0, unit="[-]"),
+    "c4": Range(lo=-1.0, hi=1.0, unit="[-]"),
+    "exit_angle": Range(lo=-math.pi / 2, hi=0.0, lo_open=True, unit="[rad]"),
+}
+
+
 @pytree_dataclass
 @dataclasses.dataclass(frozen=True)
 class WongReece(ContactModel):
@@ -330,12 +340,11 @@ class WongReece(ContactModel):
     def __post_init__(self) -> None:
         if not isinstance(self.split_reversal, bool):
             raise ValueError(f"WongReece.split_reversal = {self.split_reversal!r} must be a bool")
-        check_range("WongReece", "c1", self.c1, lo=0.0, hi=1.0, unit="[-]")
-        check_range("WongReece", "c2", self.c2, lo=-1.0, hi=1.0, unit="[-]")
-        check_range("WongReece", "c3", self.c3, lo=0.0, hi=1.0, unit="[-]")
-        check_range("WongReece", "c4", self.c4, lo=-1.0, hi=1.0, unit="[-]")
-        check_range("WongReece", "exit_angle", self.exit_angle, lo=-math.pi / 2, hi=0.0,
-                    lo_open=True, unit="[rad]")
+        check_fields("WongReece", self, WONG_REECE_DOMAIN)
+
+    def valid(self):
+        """Traced: every coefficient finite and in :data:`WONG_REECE_DOMAIN`."""
+        return in_domain(self, WONG_REECE_DOMAIN)
 
     def rear_angle(self, theta1, slip):
         """theta2 = exit_angle - (c3 + c4 i) theta1 [rad] (exactly ``exit_angle`` when

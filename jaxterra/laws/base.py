@@ -76,6 +76,12 @@ class PressureSinkageLaw:
     def __call__(self, soil, width, sinkage, slip=0.0):  # pragma: no cover - abstract
         raise NotImplementedError(f"{type(self).__name__} must implement __call__")
 
+    def valid(self, soil, width=None):
+        """Traced mask: True where the law's parameters (and the soil's, as the law uses them)
+        are in the law's domain; with a width b [m], also where the pressure is positive.
+        Laws with a restricted domain override it (the default accepts everything)."""
+        return True
+
     def sinkage(self, soil, width, pressure, slip=0.0, *, steps: int = 40):
         """Sinkage z [m] at which the law reaches ``pressure`` [Pa] (0 for pressure <= 0).
 
@@ -115,6 +121,10 @@ class ShearLaw:
 
     def __call__(self, soil, sigma, j):  # pragma: no cover - abstract
         raise NotImplementedError(f"{type(self).__name__} must implement __call__")
+
+    def valid(self, soil):
+        """Traced mask: True where the law's parameters are in its domain (default: always)."""
+        return True
 
     def mean(self, soil, sigma, j_max):
         """Mean shear stress over displacements 0..j_max [Pa] (uniform sigma, j linear in x,

@@ -27,6 +27,7 @@ import dataclasses
 import jax.numpy as jnp
 
 from .._math import pos_pow, safe_div, safe_pow
+from .._checks import check_range
 from .base import PressureSinkageLaw, law
 
 __all__ = ["bekker", "bekker_modulus", "bekker_sinkage", "reece", "sela_ehrlich", "unloading",
@@ -142,6 +143,10 @@ class Bekker(PressureSinkageLaw):
         """p [Pa] at sinkage z [m] under a width b [m] (slip unused)."""
         return bekker(sinkage, width, soil.k_c, soil.k_phi, soil.n)
 
+    def valid(self, soil, width=None):
+        """k = k_c/b + k_phi > 0 (given a width b)."""
+        return True if width is None else bekker_modulus(width, soil.k_c, soil.k_phi) > 0
+
     def sinkage(self, soil, width, pressure, slip=0.0, **_):
         """z = (p / k)^(1/n) [m]."""
         return bekker_sinkage(pressure, width, soil.k_c, soil.k_phi, soil.n)
@@ -161,6 +166,12 @@ class Reece(PressureSinkageLaw):
         """p [Pa] at sinkage z [m] under a width b [m] (slip unused)."""
         return reece(sinkage, width, soil.c, soil.unit_weight, soil.k_c_reece, soil.k_phi_reece,
                      soil.n)
+
+    def valid(self, soil, width=None):
+        """k' = c k_c' + gamma b k_phi' > 0 (given a width b)."""
+        if width is None:
+            return True
+        return soil.c * soil.k_c_reece + soil.unit_weight * width * soil.k_phi_reece > 0
 
     def sinkage(self, soil, width, pressure, slip=0.0, **_):
         """z = b (p / k')^(1/n), k' = c k_c' + gamma b k_phi' [m]."""
@@ -209,6 +220,17 @@ class Ding(PressureSinkageLaw):
     n1: object = 0.0
     reference_length: object = dataclasses.field(default=None, metadata=dict(static=True))
 
+    def __post_init__(self) -> None:
+        check_range("Ding", "n1", self.n1, unit="[-]")
+        if self.reference_length is not None:
+            check_range("Ding", "reference_length", self.reference_length, lo=0.0, lo_open=True,
+                        unit="[m]")
+
+    def valid(self, soil, width=None):
+        """n + n1 > 0 (the exponent at full slip) and k_c/b + k_phi > 0 (given a width b)."""
+        ok = soil.n + self.n1 > 0
+        return ok if width is None else ok & (bekker_modulus(width, soil.k_c, soil.k_phi) > 0)
+
     def _parts(self, width, soil, slip):
         b_ref = width if self.reference_length is None else self.reference_length
         dn = self.n1 * jnp.abs(slip)
@@ -240,6 +262,14 @@ class SlipSinkageRatio(PressureSinkageLaw):
     """
 
     a: object = 0.0
+
+    def __post_init__(self) -> None:
+        check_range("SlipSinkageRatio", "a", self.a, lo=-1.0, lo_open=True, unit="[-]")
+
+    def valid(self, soil, width=None):
+        """a > -1 and k_c/b + k_phi > 0 (given a width b)."""
+        ok = self.a > -1.0
+        return ok if width is None else ok & (bekker_modulus(width, soil.k_c, soil.k_phi) > 0)
 
     def ratio(self, slip):
         """K_s(i) = 1 + a |i| [-] (kept > 0)."""

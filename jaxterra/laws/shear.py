@@ -123,6 +123,10 @@ class WongHump(ShearLaw):
         check_range("WongHump", "residual_ratio", self.residual_ratio, lo=0.0, hi=1.0,
                     lo_open=True, unit="[-]")
 
+    def valid(self, soil):
+        """0 < K_r <= 1."""
+        return (self.residual_ratio > 0) & (self.residual_ratio <= 1)
+
     def __call__(self, soil, sigma, j):
         """tau [Pa] at normal stress sigma [Pa] and shear displacement j [m]."""
         x = jnp.abs(j) / soil.K
