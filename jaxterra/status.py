@@ -1,14 +1,44 @@
-"""Result codes carried by results computed inside ``jit``/``vmap`` (as diffrax's ``RESULTS``).
+"""Result codes of the whole package, carried as ``int32`` arrays (as diffrax's ``RESULTS``).
 
-Nothing raises inside a traced computation; a result carries an ``int32`` status array and the
-caller masks and reports. Use :func:`describe` to turn codes into words.
+Nothing raises inside a traced computation; a result carries a status array and the caller
+masks and reports. Every code has one value and one meaning wherever it appears: an operating
+point (:func:`jaxterra.steady_state`), a vehicle trajectory, a sweep sample and a fit
+(:class:`jaxterra.fit.FitResult`) share this table. Use :func:`describe` to turn codes into
+words and :func:`count` to tally them.
+
+==== ===================== ====================================== =================================
+code name                  meaning                                set by
+==== ===================== ====================================== =================================
+0    ``CONVERGED``         the computation converged; the result  every solver; a fit whose
+                           is valid                               optimiser met its tolerance
+1    ``OUT_OF_CONTACT``    the running gear does not touch the    ``steady_state`` (a traced load
+                           soil (zero forces)                     <= 0)
+2    ``NOT_CONVERGED``     an iterative solve hit its iteration   ``steady_state`` (sinkage steps
+     (also                 limit without meeting its tolerance    ran out, wheel buried); a fit
+     ``ITERATION_LIMIT``)                                         that used ``max_iter``
+                                                                  iterations without converging
+3    ``INVALID``           the inputs were outside the model's    ``steady_state``, tracks, the
+                           valid domain (the result is a finite   vehicle; a sweep sample with
+                           placeholder)                           an input outside its domain
+4    ``DIVERGED``          the objective was not finite at the    a fit (every start's cost NaN
+                           best point (the model returned NaN     or inf)
+                           or inf)
+5    ``INTERRUPTED``       stopped by the user (Ctrl-C) before    a fit (the best point of the
+                           converging                             last completed chunk is
+                                                                  returned)
+==== ===================== ====================================== =================================
+
+A fit's iteration limit is the same condition as a solver's: ``ITERATION_LIMIT`` is another name
+of ``NOT_CONVERGED`` (code 2, described as "not converged"). ``jaxterra.fit.CONVERGED`` and the
+other fit names are these constants.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["CONVERGED", "OUT_OF_CONTACT", "NOT_CONVERGED", "INVALID", "describe", "count"]
+__all__ = ["CONVERGED", "OUT_OF_CONTACT", "NOT_CONVERGED", "INVALID", "ITERATION_LIMIT",
+           "DIVERGED", "INTERRUPTED", "describe", "count"]
 
 #: the computation converged and the result is valid
 CONVERGED = 0
@@ -18,12 +48,20 @@ OUT_OF_CONTACT = 1
 NOT_CONVERGED = 2
 #: the inputs were outside the model's valid domain (result set to a finite placeholder)
 INVALID = 3
+#: a fit ran out of iterations (the same condition as NOT_CONVERGED, the same code)
+ITERATION_LIMIT = NOT_CONVERGED
+#: a fit's objective was not finite at its best point
+DIVERGED = 4
+#: a fit was stopped by KeyboardInterrupt before it converged
+INTERRUPTED = 5
 
 _NAMES = {
     CONVERGED: "converged",
     OUT_OF_CONTACT: "out of contact",
     NOT_CONVERGED: "not converged",
     INVALID: "invalid input",
+    DIVERGED: "diverged",
+    INTERRUPTED: "interrupted",
 }
 
 

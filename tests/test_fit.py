@@ -19,6 +19,7 @@ import pytest  # noqa: E402
 
 from jaxterra import Soil  # noqa: E402
 from jaxterra import fit as jfit  # noqa: E402
+from jaxterra import status as jaxterra_status  # noqa: E402
 from jaxterra.fit import (  # noqa: E402
     Bound,
     MeasuredTest,
@@ -29,6 +30,7 @@ from jaxterra.fit import (  # noqa: E402
     load_json,
     stack_tests,
 )
+from jaxterra.laws import PressureSinkageLaw, bekker, law  # noqa: E402
 
 NAMES = ("c", "phi", "k_c", "k_phi", "n", "K")
 
@@ -287,13 +289,29 @@ def test_iteration_limit_and_divergence_status():
     tests = make_tests(noise=0.01)
     far = Soil(c=500.0, phi=0.2, k_c=1e3, k_phi=1e5, n=1.4, K=0.1)
     res = fit_soil(tests, start=far, model=track_model, max_iter=2)
-    assert res.status_text == "iteration limit"
+    assert res.status_text == "not converged"  # the iteration limit (status.NOT_CONVERGED)
+    assert int(res.status) == jfit.ITERATION_LIMIT == jaxterra_status.NOT_CONVERGED
 
     def nan_model(soil, t):
         p = track_model(soil, t)
         return p._replace(drawbar_pull=p.drawbar_pull * jnp.nan)
     res = fit_soil(tests, start=START, model=nan_model, max_iter=3)
     assert res.status_text == "diverged"
+    assert int(res.status) == jfit.DIVERGED == jaxterra_status.DIVERGED
+
+
+def test_fit_status_codes_are_the_package_status_codes():
+    """One vocabulary: the fit's codes are jaxterra.status's, each value with one meaning."""
+    assert jfit.describe_status is jaxterra_status.describe
+    assert (jfit.CONVERGED, jfit.ITERATION_LIMIT, jfit.DIVERGED, jfit.INTERRUPTED) == (
+        jaxterra_status.CONVERGED, jaxterra_status.NOT_CONVERGED, jaxterra_status.DIVERGED,
+        jaxterra_status.INTERRUPTED)
+    codes = [jaxterra_status.CONVERGED, jaxterra_status.OUT_OF_CONTACT,
+             jaxterra_status.NOT_CONVERGED, jaxterra_status.INVALID, jaxterra_status.DIVERGED,
+             jaxterra_status.INTERRUPTED]
+    words = jaxterra_status.describe(np.asarray(codes))
+    assert len(set(codes)) == len(codes) and len(set(words)) == len(words)
+    assert "unknown" not in " ".join(words)
 
 
 def test_optax_methods_reduce_the_cost_but_lm_needs_fewer_iterations():
@@ -335,6 +353,102 @@ def test_extra_named_leaves_of_a_dict_start():
     assert float(res.params["distribution"].n1) == pytest.approx(0.3)
     with pytest.raises(ValueError, match="no field 'n2'"):
         fit_soil(tests, ("distribution.n2",), start=start, model=model)
+
+
+# ----------------------------------------------------------------------------- laws by name
+@law
+class Stiffening(PressureSinkageLaw):
+    """A user's own law: Bekker's pressure stiffened with depth, p = k z^n (1 + m z / b)."""
+
+    m: object = 0.0  # [-]
+
+    def __call__(self, soil, width, sinkage, slip=0.0):
+        return bekker(sinkage, width, soil.k_c, soil.k_phi, soil.n) * (
+            1.0 + self.m * sinkage / width)
+
+
+def law_model(soil, t):
+    """The track of ``track_model`` at a prescribed sinkage z = 2 cm (1 + i), whose compaction
+    resistance b * work(z) comes from the soil's own pressure-sinkage law (generic work)."""
+    g = t.gear
+    W, i = t.load, t.slip
+    A = g.width * g.length
+    z = 0.02 * (1.0 + i)
+    x = i * g.length / soil.K
+    H = (A * soil.c + W * jnp.tan(soil.phi)) * (1.0 - (1.0 - jnp.exp(-x)) / x)
+    Rc = g.width * soil.pressure_sinkage.work(soil, g.width, z, i)
+    return Prediction(H - Rc, z * jnp.nan, H * g.radius)
+
+
+LAW_TRUTH = TRUTH.replace(pressure_sinkage=Stiffening(m=0.5))
+
+
+def law_tests():
+    out = []
+    for t in make_tests():
+        p = law_model(LAW_TRUTH, t)
+        out.append(t.replace(drawbar_pull=p.drawbar_pull, sinkage=None, torque=p.torque))
+    return out
+
+
+def test_a_custom_law_parameter_is_fitted_by_dotted_name():
+    tests = law_tests()
+    start = START.replace(pressure_sinkage=Stiffening(m=0.0), k_c=TRUTH.k_c,
+                          k_phi=TRUTH.k_phi, n=TRUTH.n, K=TRUTH.K)
+    free = ("c", "phi", "pressure_sinkage.m")
+    res = fit_soil(tests, free, start=start, model=law_model)
+    assert res.status_text == "converged" and res.names == free
+    np.testing.assert_allclose(res.values, [5e3, 0.5, 0.5], rtol=1e-6)
+    assert res.value("pressure_sinkage.m") == pytest.approx(0.5, rel=1e-6)
+    # the fitted value reaches the soil, inside the law object, which is kept
+    assert isinstance(res.params.pressure_sinkage, Stiffening)
+    assert float(res.params.pressure_sinkage.m) == pytest.approx(0.5, rel=1e-6)
+    # not in the default table: unbounded, x = u (m may change sign)
+    assert res.bounds[2] == Bound(None, None) and res.bounds[2].kind == "linear"
+    assert np.isfinite(float(res.std_errors[2])) and not bool(res.at_bound[2])
+    assert "pressure_sinkage.m" in res.summary() and isinstance(res.identifiability(), list)
+    assert "pressure_sinkage.m=0.5" in repr(res)
+    # given bounds are honoured
+    bounded = fit_soil(tests, free, start=start.replace(pressure_sinkage=Stiffening(m=0.2)),
+                       model=law_model, bounds={"pressure_sinkage.m": (0.0, 2.0)})
+    assert bounded.bounds[2] == Bound(0.0, 2.0) and bounded.bounds[2].kind == "logistic"
+    assert bounded.value("pressure_sinkage.m") == pytest.approx(0.5, rel=1e-5)
+    # residual_function and a comma-separated string name it too
+    r, to_u, to_x = jfit.residual_function(tests, "c, phi, pressure_sinkage.m", start=LAW_TRUTH,
+                                           model=law_model)
+    assert float(jnp.max(jnp.abs(r(to_u(jnp.asarray([5e3, 0.5, 0.5])))))) < 1e-9
+
+
+def test_law_objects_and_law_parameter_names_are_checked():
+    tests = law_tests()
+    with pytest.raises(ValueError, match="is a Stiffening, not a number.*pressure_sinkage.m"):
+        fit_soil(tests, ("pressure_sinkage",), start=LAW_TRUTH, model=law_model)
+    with pytest.raises(ValueError, match="Bekker, not a number.*no parameters of its own"):
+        fit_soil(tests, ("pressure_sinkage",), start=TRUTH, model=law_model)
+    with pytest.raises(ValueError, match="Stiffening has no field 'q'"):
+        fit_soil(tests, ("pressure_sinkage.q",), start=LAW_TRUTH, model=law_model)
+
+
+def test_default_bounds_of_law_parameters():
+    from jaxterra.fit._transforms import bound_for
+
+    # the built-in laws' parameters by "<law field>.<parameter>"
+    assert bound_for("pressure_sinkage.n1") == Bound(None, None, 0.1)
+    assert bound_for("pressure_sinkage.a") == Bound(-1.0, None)
+    assert bound_for("shear.residual_ratio") == Bound(0.0, 1.0)
+    assert bound_for("soil.shear.residual_ratio") == Bound(0.0, 1.0)
+    # a law's own parameter is not the soil's parameter of the same name
+    assert bound_for("pressure_sinkage.n") == Bound(None, None)
+    assert bound_for("shear.c") == Bound(None, None)
+    # soil fields and other pytrees: by the last component, as before
+    assert bound_for("soil.phi") == bound_for("phi") == jfit.DEFAULT_BOUNDS["phi"]
+    assert bound_for("distribution.n1") == Bound(None, None, 0.1)
+    assert bound_for("pressure_sinkage.m", {"pressure_sinkage.m": (0, 1)}) == Bound(0, 1)
+    # the soil's law fields do not disturb the classical parameter names
+    assert jfit.SOIL_PARAMETERS == ("c", "phi", "k_c", "k_phi", "n", "K")
+    res = jfit.get_leaf(LAW_TRUTH, "pressure_sinkage.m")
+    assert res == 0.5
+    assert jfit.set_leaf(LAW_TRUTH, "pressure_sinkage.m", 0.7).pressure_sinkage == Stiffening(0.7)
 
 
 def test_loss_gradient_matches_finite_differences():

@@ -7,6 +7,7 @@ in ``test_sweep_mobility.py``.
 
 import json
 import math
+from typing import NamedTuple
 
 import jax
 
@@ -20,6 +21,7 @@ import scipy.stats as st  # noqa: E402
 import jaxterra  # noqa: E402
 from jaxterra import status  # noqa: E402
 from jaxterra import sweep as sw  # noqa: E402
+from jaxterra.laws import PressureSinkageLaw, bekker, law  # noqa: E402
 
 
 def stand_in(x):
@@ -323,3 +325,138 @@ def test_no_recompile_for_new_seed_or_distribution_parameters():
     assert len(traces) == n  # seed and parameters are arguments of one compiled program
     assert not np.allclose(r1["a"], r2["a"])
     np.testing.assert_allclose(r3["a"], r2["a"] + 1.0, rtol=1e-12)  # same latent normals
+
+
+# ------------------------------------------------------------------ soil laws in sweeps
+@law
+class Stiffening(PressureSinkageLaw):
+    """A user's own law: Bekker's pressure stiffened with depth, p = k z^n (1 + m z / b)."""
+
+    m: object = 0.0  # [-]
+
+    def __call__(self, soil, width, sinkage, slip=0.0):
+        return bekker(sinkage, width, soil.k_c, soil.k_phi, soil.n) * (
+            1.0 + self.m * sinkage / width)
+
+
+TEMPLATE = jaxterra.Soil(c=800.0, phi=0.5, k_c=990.0, k_phi=1.5e6, n=1.1, K=0.025,
+                         k_c_reece=0.3, pressure_sinkage=Stiffening(m=0.25),
+                         shear=jaxterra.laws.WongHump(residual_ratio=0.7))
+Z, B = 0.05, 0.3
+
+
+class _Op(NamedTuple):
+    drawbar_pull: object
+    sinkage: object
+    tractive_efficiency: object
+    torque: object
+    status: object
+
+
+def _law_probe(soil, gear, load, slip, **_):
+    """Stands in for jaxterra.steady_state: reports what the soil's laws give, so a sweep's
+    outputs show the soil each sample ran on."""
+    p = soil.pressure_sinkage(soil, gear.width, Z, slip)
+    return _Op(drawbar_pull=p * load, sinkage=soil.k_c_reece + 0.0 * p,  # DP / W = p
+               tractive_efficiency=soil.shear.residual_ratio + 0.0 * p, torque=soil.c + 0.0 * p,
+               status=jnp.int32(status.CONVERGED))
+
+
+def _law_spec(seed=0, template=TEMPLATE):
+    model = sw.Mobility(soil=template, slips=(0.2,),
+                        metrics=("drawbar_pull_coefficient", "sinkage", "tractive_efficiency",
+                                 "torque"))
+    samples = sw.SampleSpec({
+        "c": sw.Normal(500.0, 500.0),                       # some draws < 0: INVALID
+        "pressure_sinkage.m": sw.Uniform(-0.5, 2.0),        # the law's own parameter
+        "shear.residual_ratio": sw.Uniform(0.5, 1.2),       # > 1 is outside WongHump's domain
+        "radius": sw.Fixed(0.5), "width": sw.Fixed(B), "load": sw.Fixed(1e6)})
+    return sw.SweepSpec(samples, model=model, n_samples=64, chunk_size=32, seed=seed)
+
+
+@pytest.fixture
+def probe_physics(monkeypatch):
+    """Mobility on the stand-in physics; compiled chunk functions of it are dropped after."""
+    from jaxterra.sweep import spec as spec_module
+
+    before = set(spec_module._CACHE)
+    monkeypatch.setattr(jaxterra, "steady_state", _law_probe)
+    yield
+    for k in set(spec_module._CACHE) - before:
+        del spec_module._CACHE[k]
+
+
+def test_sampled_law_parameters_reach_the_soil_the_model_sees(probe_physics):
+    r = sw.run_sweep(_law_spec(), progress=False)
+    c, m, kr = r["c"], r["pressure_sinkage.m"], r["shear.residual_ratio"]
+    valid = (c >= 0) & (kr <= 1.0)
+    assert 0 < valid.sum() < len(valid) and (m < 0).any()  # both kinds; m changes sign
+    # invalid-domain masking: the soil field and the law's own domain
+    np.testing.assert_array_equal(r["status"], np.where(valid, status.CONVERGED,
+                                                        status.INVALID))
+    # valid samples: the sampled law parameter and soil field reach the soil's law objects,
+    # the fields not sampled come from the template (k_c_reece = 0.3)
+    p = np.asarray(jaxterra.laws.bekker(Z, B, 990.0, 1.5e6, 1.1))
+    np.testing.assert_allclose(r["drawbar_pull_coefficient"][valid, 0],
+                               (p * (1.0 + m * Z / B))[valid], rtol=1e-12)
+    np.testing.assert_allclose(r["tractive_efficiency"][valid, 0], kr[valid], rtol=1e-12)
+    np.testing.assert_allclose(r["torque"][valid, 0], c[valid], rtol=1e-12)
+    np.testing.assert_allclose(r["sinkage"][:, 0], 0.3)
+    # invalid samples run on the template's values (finite placeholders)
+    np.testing.assert_allclose(r["tractive_efficiency"][~valid, 0], 0.7)
+
+
+def test_law_parameters_in_mobility_inputs_and_soil():
+    mob = sw.Mobility(soil=TEMPLATE)
+    assert ("pressure_sinkage.m" in mob.input_names and "shear.residual_ratio" in mob.input_names)
+    assert sw.Mobility().input_names == tuple(n for n in mob.input_names if "." not in n)
+    assert "c" not in mob.required_inputs and "c" in sw.Mobility().required_inputs
+    soil = mob.make_soil({"c": 100.0, "pressure_sinkage.m": 1.5})
+    assert isinstance(soil.pressure_sinkage, Stiffening) and soil.pressure_sinkage.m == 1.5
+    assert soil.c == 100.0 and soil.k_c_reece == 0.3 and soil.shear.residual_ratio == 0.7
+    # the template is static: hashable, equal templates are one model, another is not
+    assert hash(mob) == hash(sw.Mobility(soil=TEMPLATE)) and mob == sw.Mobility(soil=TEMPLATE)
+    other = sw.Mobility(soil=TEMPLATE.replace(pressure_sinkage=Stiffening(m=0.3)))
+    assert other != mob
+    assert _law_spec(template=other.soil).fingerprint() != _law_spec().fingerprint()
+    assert "soil=" not in repr(sw.Mobility())  # plain sweeps keep their fingerprint
+    with pytest.raises(ValueError, match="not a jaxterra.Soil"):
+        sw.Mobility(soil={"c": 1.0})
+    with pytest.raises(ValueError, match="scalar"):
+        sw.Mobility(soil=TEMPLATE.replace(c=np.array([1.0, 2.0])))
+    with pytest.raises(ValueError, match=r"\['pressure_sinkage.q'\] are not inputs"):
+        sw.SweepSpec(sw.SampleSpec({"pressure_sinkage.q": sw.Fixed(1.0), "radius": sw.Fixed(0.5),
+                                    "width": sw.Fixed(0.3), "load": sw.Fixed(1.0)}),
+                     model=mob)
+
+
+def test_config_with_a_template_soil_names_law_parameters():
+    cfg = {"n_samples": 10, "soil": {"c": 900.0, "pressure_sinkage.m": {
+        "dist": "uniform", "low": 0.0, "high": 1.0}},
+        "gear": {"type": "rigid_wheel", "radius": 0.5, "width": 0.3}, "load": 2000.0}
+    spec = sw.spec_from_config(cfg, soil=TEMPLATE)
+    assert spec.model.soil == TEMPLATE and "pressure_sinkage.m" in spec.samples.variables
+    assert sw.SweepSpec.from_config(cfg, soil=TEMPLATE) == spec
+    with pytest.raises(ValueError, match=r"unknown parameter\(s\) \['pressure_sinkage.m'\]"):
+        sw.spec_from_config(cfg)  # a plain soil's laws have no parameters
+    with pytest.raises(ValueError, match=r"missing parameter\(s\) \['phi'"):
+        sw.spec_from_config(dict(cfg, soil={"c": 900.0}))  # without a template, required
+    bad = dict(cfg, soil={"pressure_sinkage.q": 1.0})
+    with pytest.raises(ValueError, match=r"unknown parameter\(s\) \['pressure_sinkage.q'\]"):
+        sw.spec_from_config(bad, soil=TEMPLATE)
+    bad = dict(cfg, soil={"shear.residual_ratio": 1.5})
+    with pytest.raises(ValueError, match="soil.shear.residual_ratio: the value 1.5"):
+        sw.spec_from_config(bad, soil=TEMPLATE)
+
+
+def test_law_sweep_does_not_recompile_for_a_new_seed(probe_physics):
+    from jaxterra.sweep import spec as spec_module
+
+    r0 = sw.run_sweep(_law_spec(seed=0), progress=False)
+    n = len(spec_module._CACHE)
+    fn = next(v for k, v in spec_module._CACHE.items()
+              if k[0] == "chunk" and k[4] == _law_spec().model)
+    size = fn._cache_size()
+    r1 = sw.run_sweep(_law_spec(seed=1), progress=False)
+    assert len(spec_module._CACHE) == n and fn._cache_size() == size
+    assert not np.allclose(r0["pressure_sinkage.m"], r1["pressure_sinkage.m"])

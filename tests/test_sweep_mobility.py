@@ -177,3 +177,22 @@ def test_track_sweep_matches_track_steady_state():
         np.testing.assert_allclose(r["drawbar_pull_coefficient"][:, j],
                                    op.drawbar_pull / r["load"], rtol=1e-9)
         np.testing.assert_allclose(r["sinkage"][:, j], op.sinkage, rtol=1e-9)
+
+
+def test_template_soil_with_a_neutral_law_matches_the_plain_sweep(result):
+    """A template soil carrying Ding's law, its n1 fixed at 0 (Bekker's law exactly) by dotted
+    name: the same samples, statuses and metrics as the plain sweep (invalid samples run on
+    the template's placeholder n1 = 0.3 and are not compared)."""
+    template = jt.Soil(c=1e3, phi=0.45, k_c=990.0, k_phi=1.5e6, n=1.0, K=0.025,
+                       pressure_sinkage=jt.laws.Ding(n1=0.3))
+    cfg = dict(CONFIG, soil=dict(CONFIG["soil"], **{"pressure_sinkage.n1": 0.0}))
+    spec = sw.spec_from_config(cfg, soil=template)
+    assert spec.model.soil.pressure_sinkage == jt.laws.Ding(n1=0.3)
+    r = sw.run_sweep(spec, progress=False)
+    np.testing.assert_array_equal(r["pressure_sinkage.n1"], 0.0)
+    np.testing.assert_array_equal(r["status"], result["status"])
+    valid = result["status"] == status.CONVERGED
+    assert 0 < valid.sum() < len(valid)
+    for k in result.columns:
+        np.testing.assert_allclose(r[k][valid], result[k][valid], rtol=1e-12, atol=1e-15,
+                                   err_msg=k)

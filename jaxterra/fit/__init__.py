@@ -8,24 +8,26 @@ plain-language report of what the data cannot determine.
   documented in :mod:`jaxterra.fit._data`);
 * :func:`fit_soil` — one test or several jointly; :func:`fit_batch` — many independent curves
   in one vmapped call; both return a :class:`FitResult`;
-* :func:`upadhyaya_study` — the 29 traction tests of Upadhyaya & Wulfsohn (1993), Table 4.
+* :func:`upadhyaya_study` — the 29 traction tests of Upadhyaya & Wulfsohn (1993), Table 4;
+* :mod:`jaxterra.fit.slip_sinkage` — whether data tell a slip-sinkage model from the plain one
+  (:func:`~jaxterra.fit.slip_sinkage.compare_with_plain`).
+
+Any numeric leaf of the start is fitted by name, a soil law's own parameters included
+(``free=("c", "phi", "pressure_sinkage.m")``; default bounds in
+:mod:`jaxterra.fit._transforms`). Modules: :mod:`~jaxterra.fit.problem` (named leaves,
+residuals, set-up), :mod:`~jaxterra.fit.solvers` (Levenberg-Marquardt, optax, the compiled
+loop), :mod:`~jaxterra.fit.result` (:class:`FitResult`, uncertainty, reports),
+:mod:`~jaxterra.fit.api` (the entry points). Status codes are those of :mod:`jaxterra.status`
+(``CONVERGED``, ``ITERATION_LIMIT`` = ``NOT_CONVERGED``, ``DIVERGED``, ``INTERRUPTED``;
+:func:`describe_status` is :func:`jaxterra.status.describe`).
 """
 
-from ._core import CONVERGED as CONVERGED
-from ._core import DIVERGED as DIVERGED
-from ._core import INTERRUPTED as INTERRUPTED
-from ._core import ITERATION_LIMIT as ITERATION_LIMIT
-from ._core import SOIL_PARAMETERS as SOIL_PARAMETERS
-from ._core import FitResult as FitResult
-from ._core import Prediction as Prediction
-from ._core import SteadyModel as SteadyModel
-from ._core import describe_status as describe_status
-from ._core import fit_batch as fit_batch
-from ._core import fit_soil as fit_soil
-from ._core import get_leaf as get_leaf
-from ._core import residual_function as residual_function
-from ._core import set_leaf as set_leaf
-from ._core import steady_model as steady_model
+from ..status import CONVERGED as CONVERGED
+from ..status import DIVERGED as DIVERGED
+from ..status import INTERRUPTED as INTERRUPTED
+from ..status import ITERATION_LIMIT as ITERATION_LIMIT
+from ..status import NOT_CONVERGED as NOT_CONVERGED
+from ..status import describe as describe_status
 from ._data import MeasuredTest as MeasuredTest
 from ._data import load_csv as load_csv
 from ._data import load_json as load_json
@@ -38,6 +40,16 @@ from ._study import upadhyaya_study as upadhyaya_study
 from ._study import upadhyaya_tests as upadhyaya_tests
 from ._transforms import DEFAULT_BOUNDS as DEFAULT_BOUNDS
 from ._transforms import Bound as Bound
+from .api import fit_batch as fit_batch
+from .api import fit_soil as fit_soil
+from .problem import SOIL_PARAMETERS as SOIL_PARAMETERS
+from .problem import Prediction as Prediction
+from .problem import SteadyModel as SteadyModel
+from .problem import get_leaf as get_leaf
+from .problem import residual_function as residual_function
+from .problem import set_leaf as set_leaf
+from .problem import steady_model as steady_model
+from .result import FitResult as FitResult
 
 __all__ = [
     "MeasuredTest", "load_csv", "load_json", "stack_tests", "unstack_tests", "fit_soil",
@@ -45,5 +57,5 @@ __all__ = [
     "DEFAULT_BOUNDS", "SOIL_PARAMETERS", "describe_status", "residual_function", "get_leaf",
     "set_leaf", "upadhyaya_study", "upadhyaya_tests", "m113_study", "UpadhyayaStudy",
     "TIRE_18_4R38",
-    "CONVERGED", "ITERATION_LIMIT", "DIVERGED", "INTERRUPTED",
+    "CONVERGED", "ITERATION_LIMIT", "NOT_CONVERGED", "DIVERGED", "INTERRUPTED",
 ]

@@ -42,7 +42,7 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from ..soil import check_range, is_concrete
+from .._checks import check_range, is_concrete
 
 __all__ = ["MeasuredTest", "load_csv", "load_json", "stack_tests", "unstack_tests"]
 
@@ -213,20 +213,43 @@ def _float(path, line, column, text):
 
 def _assemble(path, rows, where, gear, load, name, length_scale, sinkage_scale):
     """rows: dict column -> list of (value, line); ``where`` describes lines for messages."""
-    def col(name_):
-        return rows.get(name_)
+    _check_columns(path, rows)
+    slips = _slips(path, rows, where)
+    load_arr = _loads(path, rows, where, load, len(slips))
+    if rows.get("drawbar_pull") is not None:
+        if rows.get("drawbar_pull_coefficient") is not None:
+            raise ValueError(f"{path}: give either 'drawbar_pull' or "
+                             "'drawbar_pull_coefficient', not both")
+        dp = np.array([v for v, _ in rows["drawbar_pull"]])
+    else:
+        dp = np.array([v for v, _ in rows["drawbar_pull_coefficient"]]) * load_arr
 
-    if col("slip") is not None and col("slip_pct") is not None:
+    def opt(name_):
+        c = rows.get(name_)
+        return None if c is None else np.array([v for v, _ in c])
+    return MeasuredTest(slip=np.array(slips), drawbar_pull=dp, sinkage=opt("sinkage"),
+                        torque=opt("torque"), load=load_arr, gear=gear, name=name,
+                        length_scale=length_scale, sinkage_scale=sinkage_scale)
+
+
+def _check_columns(path, rows) -> None:
+    """The slip (one of two forms) and drawbar pull columns are there."""
+    has = {k for k, v in rows.items() if v is not None}
+    if {"slip", "slip_pct"} <= has:
         raise ValueError(f"{path}: give either 'slip' or 'slip_pct', not both")
-    if col("slip") is None and col("slip_pct") is None:
+    if not has & {"slip", "slip_pct"}:
         raise ValueError(f"{path}: missing column 'slip' (or 'slip_pct')")
-    if col("drawbar_pull") is None and col("drawbar_pull_coefficient") is None:
+    if not has & {"drawbar_pull", "drawbar_pull_coefficient"}:
         raise ValueError(f"{path}: missing column 'drawbar_pull' "
                          "(or 'drawbar_pull_coefficient')")
-    slip_col = "slip" if col("slip") is not None else "slip_pct"
+
+
+def _slips(path, rows, where) -> list[float]:
+    """The slips as fractions, each checked (at least one row)."""
+    slip_col = "slip" if rows.get("slip") is not None else "slip_pct"
     factor = 1.0 if slip_col == "slip" else 0.01
     slips = []
-    for value, line in col(slip_col):
+    for value, line in rows[slip_col]:
         if math.isnan(value):
             raise ValueError(f"{path}, {where} {line}, column {slip_col!r}: slip is empty")
         s = value * factor
@@ -235,37 +258,27 @@ def _assemble(path, rows, where, gear, load, name, length_scale, sinkage_scale):
             raise ValueError(f"{path}, {where} {line}, column {slip_col!r}: slip {value!r} is "
                              f"outside the valid range [-1, 1]{rng}")
         slips.append(s)
-    n = len(slips)
-    if n == 0:
+    if not slips:
         raise ValueError(f"{path}: no data rows")
-    if col("load") is not None:
+    return slips
+
+
+def _loads(path, rows, where, load, n) -> np.ndarray:
+    """The load of each row: the ``load`` column or the ``load`` argument (not both)."""
+    if rows.get("load") is not None:
         loads = []
-        for value, line in col("load"):
+        for value, line in rows["load"]:
             if not value > 0:
                 raise ValueError(f"{path}, {where} {line}, column 'load': load {value!r} "
                                  "must be > 0 [N]")
             loads.append(value)
         if load is not None:
             raise ValueError(f"{path}: the load is given both as a column and as an argument")
-        load_arr = np.array(loads)
-    elif load is not None:
+        return np.array(loads)
+    if load is not None:
         check_range("MeasuredTest", "load", load, lo=0.0, lo_open=True, unit="[N]")
-        load_arr = np.full(n, float(load))
-    else:
-        raise ValueError(f"{path}: missing column 'load' (or pass load=)")
-    if col("drawbar_pull") is not None:
-        if col("drawbar_pull_coefficient") is not None:
-            raise ValueError(f"{path}: give either 'drawbar_pull' or "
-                             "'drawbar_pull_coefficient', not both")
-        dp = np.array([v for v, _ in col("drawbar_pull")])
-    else:
-        dp = np.array([v for v, _ in col("drawbar_pull_coefficient")]) * load_arr
-    def opt(name_):
-        c = col(name_)
-        return None if c is None else np.array([v for v, _ in c])
-    return MeasuredTest(slip=np.array(slips), drawbar_pull=dp, sinkage=opt("sinkage"),
-                        torque=opt("torque"), load=load_arr, gear=gear, name=name,
-                        length_scale=length_scale, sinkage_scale=sinkage_scale)
+        return np.full(n, float(load))
+    raise ValueError(f"{path}: missing column 'load' (or pass load=)")
 
 
 def load_csv(path, *, gear=None, load=None, name=None, length_scale=None,
@@ -360,13 +373,21 @@ def load_json(path, *, gear=None, load=None, name=None, length_scale=None,
                          f"({exc.msg})") from None
     if not isinstance(obj, dict):
         raise ValueError(f"{path}, line 1: expected a JSON object with arrays per quantity")
+    rows, load = _json_rows(path, text, obj, load)
+    return _assemble(path, rows, "line", gear, load,
+                     obj.get("name", os.path.basename(path)) if name is None else name,
+                     length_scale, sinkage_scale)
+
+
+def _json_rows(path, text, obj, load):
+    """``(rows, load)`` of a JSON test: each array's values with their lines; a number
+    ``load`` in the file becomes the load (not also given as an argument)."""
     allowed = set(_CSV_COLUMNS) | {"name"}
     for key in obj:
         if key not in allowed:
             raise ValueError(f"{path}, line {_json_line(text, key, -1)}, column {key!r}: "
                              f"unknown key; expected some of {', '.join(sorted(allowed))}")
     rows: dict[str, list] = {}
-    lengths = {}
     for key, value in obj.items():
         if key == "name":
             continue
@@ -378,20 +399,19 @@ def load_json(path, *, gear=None, load=None, name=None, length_scale=None,
         if not isinstance(value, list):
             raise ValueError(f"{path}, line {_json_line(text, key, -1)}, column {key!r}: "
                              "expected an array")
-        vals = []
-        for k, v in enumerate(value):
-            line = _json_line(text, key, k)
-            if v is None:
-                vals.append((math.nan, line))
-            elif isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v):
-                vals.append((float(v), line))
-            else:
-                raise ValueError(f"{path}, line {line}, column {key!r} (element {k}): {v!r} "
-                                 "is not a finite number")
-        rows[key] = vals
-        lengths[key] = len(vals)
+        rows[key] = [_json_value(path, text, key, k, v) for k, v in enumerate(value)]
+    lengths = {k: len(v) for k, v in rows.items()}
     if len(set(lengths.values())) > 1:
         raise ValueError(f"{path}: arrays of different lengths {lengths}")
-    return _assemble(path, rows, "line", gear, load,
-                     obj.get("name", os.path.basename(path)) if name is None else name,
-                     length_scale, sinkage_scale)
+    return rows, load
+
+
+def _json_value(path, text, key, k, v):
+    """``(value, line)`` of element k of array ``key`` (null: not measured, NaN)."""
+    line = _json_line(text, key, k)
+    if v is None:
+        return math.nan, line
+    if isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v):
+        return float(v), line
+    raise ValueError(f"{path}, line {line}, column {key!r} (element {k}): {v!r} "
+                     "is not a finite number")

@@ -7,6 +7,15 @@
 
 Every map is strictly monotone and smooth, so the Gauss-Newton covariance in u carries over to
 x by the delta method, dx = (dx/du) du.
+
+Default bounds (:func:`bound_for`, :data:`DEFAULT_BOUNDS`): a soil parameter ("c", "soil.phi")
+or a leaf of another pytree ("distribution.n1") takes the bound of the last component of its
+name; a soil law's own parameter ("pressure_sinkage.n1", "shear.residual_ratio") takes the
+bound listed under its law field and name, and a law parameter not listed there (a user's own
+law, e.g. "pressure_sinkage.m") is unbounded: x = u, the identity, which lets the parameter
+change sign and keeps its units (no scale is guessed from the start, so a new start does not
+recompile the fit). Give ``bounds={"pressure_sinkage.m": (lo, hi)}`` (or a :class:`Bound`
+with a ``scale``) where the law has a range or the parameter a typical size far from 1.
 """
 
 from __future__ import annotations
@@ -16,7 +25,10 @@ import math
 
 import jax.numpy as jnp
 
-__all__ = ["Bound", "DEFAULT_BOUNDS", "bound_for"]
+__all__ = ["Bound", "DEFAULT_BOUNDS", "LAW_FIELDS", "bound_for", "law_parameter"]
+
+#: fields of :class:`jaxterra.Soil` that hold law objects (whose own fields are parameters)
+LAW_FIELDS = ("pressure_sinkage", "shear")
 
 
 @dataclasses.dataclass(frozen=True)
@@ -95,7 +107,8 @@ class Bound:
         return f"({lo}, {hi})"
 
 
-#: default bounds by the last component of a parameter name (physical ranges; SI)
+#: default bounds (physical ranges; SI): by the last component of a parameter name, and for a
+#: soil law's own parameters by ``"<law field>.<parameter>"``
 DEFAULT_BOUNDS: dict[str, Bound] = {
     "c": Bound(0.0, None),                 # cohesion [Pa] > 0
     "phi": Bound(0.0, math.pi / 2),        # friction angle [rad] in (0, 90 deg)
@@ -106,14 +119,29 @@ DEFAULT_BOUNDS: dict[str, Bound] = {
     "n0": Bound(0.05, 2.5),
     "n1": Bound(None, None, 0.1),          # slip-dependent exponent slope n(i) = n0 + n1 |i|
     "slip_sinkage": Bound(-1.0, None),     # slip-sinkage coefficient a of K_s = 1 + a |i|
+    # parameters of the built-in laws (jaxterra.laws)
+    "pressure_sinkage.n1": Bound(None, None, 0.1),   # Ding: n(i) = n + n1 |i|
+    "pressure_sinkage.a": Bound(-1.0, None),         # SlipSinkageRatio: K_s = 1 + a |i| > 0
+    "shear.residual_ratio": Bound(0.0, 1.0),         # WongHump: K_r in (0, 1]
 }
+
+
+def law_parameter(name: str) -> str | None:
+    """``"<law field>.<parameter>"`` when ``name`` names a soil law's own parameter
+    ("pressure_sinkage.m", "soil.shear.residual_ratio"), else None."""
+    parts = name.split(".")
+    if len(parts) >= 2 and parts[-2] in LAW_FIELDS:
+        return ".".join(parts[-2:])
+    return None
 
 
 def bound_for(name: str, bounds=None) -> Bound:
     """The bound of parameter ``name``: ``bounds[name]`` (a Bound or a (lo, hi) pair), else the
-    default for its last dotted component, else unbounded."""
+    default (module docstring): for a law's own parameter its ``"<law field>.<parameter>"``
+    entry, for any other name the entry of its last dotted component; else unbounded (x = u).
+    """
     if bounds is not None and name in bounds:
         b = bounds[name]
         return b if isinstance(b, Bound) else Bound(*b)
-    leaf = name.split(".")[-1]
-    return DEFAULT_BOUNDS.get(leaf, Bound(None, None))
+    key = law_parameter(name)
+    return DEFAULT_BOUNDS.get(key or name.split(".")[-1], Bound(None, None))

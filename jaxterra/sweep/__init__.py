@@ -49,6 +49,20 @@ Process p runs chunks p, p + P, p + 2P, ... (P = ``jax.process_count()``) on its
 and writes them; no collective communication is needed, chunks are independent, so a host that
 fails can be restarted alone (it resumes its chunks). Every process returns the whole table
 once all chunks are on disk. Results are identical to a single-host run.
+
+Soil laws
+---------
+``Mobility(soil=template)`` (or ``spec_from_config(config, soil=template)``) runs every sample
+on the template soil's laws, e.g. a user's own pressure-sinkage law; the laws' parameters are
+sampled or fixed by dotted name like any soil field (``"pressure_sinkage.m"``), see
+:mod:`~jaxterra.sweep.mobility`.
+
+Modules
+-------
+:mod:`~jaxterra.sweep.spec` (:class:`SweepSpec`), :mod:`~jaxterra.sweep.config` (the JSON
+format; checks in :mod:`~jaxterra.sweep.parse`), :mod:`~jaxterra.sweep.mobility` (the physics
+model), :mod:`~jaxterra.sweep.run` (execution), :mod:`~jaxterra.sweep.pathwise`
+(sensitivities), :mod:`~jaxterra.sweep.store` (the results directory).
 """
 
 from . import distributions as distributions
@@ -66,13 +80,13 @@ from .distributions import TruncatedNormal as TruncatedNormal
 from .distributions import Uniform as Uniform
 from .mobility import METRICS as METRICS
 from .mobility import Mobility as Mobility
-from .run import Sensitivities as Sensitivities
+from .pathwise import Sensitivities as Sensitivities
+from .pathwise import sensitivities as sensitivities
 from .run import SweepResult as SweepResult
-from .run import SweepSpec as SweepSpec
 from .run import load_results as load_results
 from .run import run_sweep as run_sweep
-from .run import sensitivities as sensitivities
 from .sampling import SampleSpec as SampleSpec
+from .spec import SweepSpec as SweepSpec
 from .stats import mean_interval as mean_interval
 from .stats import summarize as summarize
 from .stats import wilson_interval as wilson_interval

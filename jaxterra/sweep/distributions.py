@@ -37,7 +37,7 @@ import jax
 import jax.numpy as jnp
 from jax.scipy.special import ndtr, ndtri
 
-from ..soil import check_range, is_concrete
+from .._checks import check_range, is_concrete
 
 __all__ = [
     "Distribution",

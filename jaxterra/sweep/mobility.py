@@ -27,6 +27,18 @@ Definitions (W the vehicle weight carried by the running gear [N], alpha the slo
   that drew a negative cohesion): those samples are computed on a placeholder soil and are
   excluded from the summaries.
 
+Soil laws: by default the sample's soil is a plain :class:`~jaxterra.Soil` (Bekker's
+pressure-sinkage law, Janosi-Hanamoto shear). ``Mobility(soil=template)`` runs every sample on
+a copy of the template soil instead: its laws (``pressure_sinkage``, ``shear``, e.g. a user's
+own law) and the fields the sweep does not sample come from the template, and the sampled soil
+fields replace the template's. A law's own parameters are inputs by dotted name, like any soil
+field (``"pressure_sinkage.m"``, ``"shear.residual_ratio"``): sampled or fixed in the
+:class:`~jaxterra.sweep.SampleSpec`, or left at the template's value. Their valid domain is
+the law's where :data:`LAW_DOMAINS` lists it (Wong's residual ratio in (0, 1], the
+slip-sinkage coefficient a > -1), otherwise any finite value; a sample outside it is
+``INVALID`` and runs on the template's value. The template's values are constants of the
+compiled program (a new template compiles anew; a sampled value does not).
+
 For :func:`jaxterra.sweep.sensitivities` the indicator ``go`` is replaced by the logistic
 sigmoid((peak DP/W - sin alpha) / ``go_smoothing``), whose pathwise gradient exists;
 ``speed_made_good`` jumps to 0 at the go/no-go boundary and is reported as not differentiable.
@@ -40,20 +52,24 @@ from typing import Any
 
 import jax
 import jax.numpy as jnp
+import numpy as np
 
 from .. import status as _status
 from .._math import safe_div
 
-__all__ = ["Mobility", "METRICS", "SOIL_FIELDS", "GEARS"]
+__all__ = ["Mobility", "METRICS", "SOIL_FIELDS", "GEARS", "LAW_DOMAINS", "law_inputs"]
 
 #: fields of :class:`~jaxterra.Soil` that a sweep may sample
 SOIL_FIELDS = ("c", "phi", "k_c", "k_phi", "n", "K", "k_c_reece", "k_phi_reece",
                "unit_weight", "k_unload")
 
+#: fields of :class:`~jaxterra.Soil` that hold its law objects (sampled by their parameters)
+LAW_FIELDS = ("pressure_sinkage", "shear")
+
 #: gear type (config name) -> (module, class name)
-GEARS = {"rigid_wheel": ("jaxterra.gear", "RigidWheel"),
-         "flexible_tire": ("jaxterra.gear", "FlexibleTire"),
-         "track": ("jaxterra.track", "Track")}
+GEARS = {"rigid_wheel": ("jaxterra", "RigidWheel"),
+         "flexible_tire": ("jaxterra", "FlexibleTire"),
+         "track": ("jaxterra", "Track")}
 
 #: metric name -> (unit, description, per slip?)
 METRICS = {
@@ -89,10 +105,42 @@ _DOMAIN = {"c": (0.0, None, False, False), "phi": (0.0, math.pi / 2, False, True
            "slope": (-math.pi / 2, math.pi / 2, True, True)}
 
 
-def _in_domain(name, x):
-    if name not in _DOMAIN:
+#: (law class name, parameter) -> (lo, hi, lo_open, hi_open): valid domains of the built-in
+#: laws' own parameters (others: any finite value)
+LAW_DOMAINS = {("WongHump", "residual_ratio"): (0.0, 1.0, True, False),
+               ("SlipSinkageRatio", "a"): (-1.0, None, True, False)}
+
+
+def law_inputs(soil) -> tuple[str, ...]:
+    """Dotted names ``"<law field>.<parameter>"`` of the own parameters of ``soil``'s laws
+    (the non-static dataclass fields of ``soil.pressure_sinkage`` and ``soil.shear``)."""
+    if soil is None:
+        return ()
+    return tuple(f"{field}.{f.name}" for field in LAW_FIELDS
+                 for f in dataclasses.fields(getattr(soil, field))
+                 if not f.metadata.get("static", False))
+
+
+def with_law_parameter(soil, name: str, value):
+    """A copy of ``soil`` whose law parameter ``name`` ("pressure_sinkage.m") is ``value``."""
+    field, param = name.split(".")
+    law = dataclasses.replace(getattr(soil, field), **{param: value})
+    return dataclasses.replace(soil, **{field: law})
+
+
+def domain(name: str, soil=None):
+    """``(lo, hi, lo_open, hi_open)`` of input ``name``, or None (any finite value)."""
+    if "." in name and soil is not None:
+        field, param = name.split(".")
+        return LAW_DOMAINS.get((type(getattr(soil, field)).__name__, param))
+    return _DOMAIN.get(name)
+
+
+def _in_domain(name, x, soil=None):
+    dom = domain(name, soil)
+    if dom is None:
         return jnp.isfinite(x)
-    lo, hi, lo_open, hi_open = _DOMAIN[name]
+    lo, hi, lo_open, hi_open = dom
     ok = jnp.isfinite(x)
     if lo is not None:
         ok &= (x > lo) if lo_open else (x >= lo)
@@ -132,6 +180,9 @@ class Mobility:
     go_smoothing : width of the logistic that smooths ``go`` for sensitivities [-], > 0
     steady_state_options : ``(name, value)`` pairs passed to :func:`jaxterra.steady_state`
         as keyword arguments (e.g. a cheaper quadrature ``rule``); values must be hashable
+    soil : a template :class:`~jaxterra.Soil` with scalar leaves, or None (module docstring):
+        its laws, and its values of the soil fields and law parameters the sweep does not
+        sample; with a template no soil field is required of the samples
     """
 
     gear: str = "rigid_wheel"
@@ -141,16 +192,22 @@ class Mobility:
     metrics: tuple[str, ...] = ("drawbar_pull_coefficient",)
     go_smoothing: float = 0.01
     steady_state_options: tuple[tuple[str, Any], ...] = ()
+    soil: Any = None
 
     def __post_init__(self) -> None:
-        from ..soil import check_range
-
         object.__setattr__(self, "slips", tuple(float(s) for s in self.slips))
         object.__setattr__(self, "peak_slips", tuple(float(s) for s in self.peak_slips))
         object.__setattr__(self, "metrics", tuple(self.metrics))
         object.__setattr__(self, "steady_state_options", tuple(
             (str(k), v) for k, v in self.steady_state_options))
+        object.__setattr__(self, "soil", _template(self.soil))
         gear_class(self.gear)
+        self._check_slips()
+        self._check_metrics()
+
+    def _check_slips(self) -> None:
+        from .._checks import check_range
+
         for s in self.slips:
             check_range("Mobility", "slips", s, lo=-1.0, hi=1.0, unit="[-]")
         for s in self.peak_slips:
@@ -160,6 +217,8 @@ class Mobility:
         check_range("Mobility", "speed", self.speed, lo=0.0, lo_open=True, unit="[m/s]")
         check_range("Mobility", "go_smoothing", self.go_smoothing, lo=0.0, lo_open=True,
                     unit="[-]")
+
+    def _check_metrics(self) -> None:
         if not self.metrics:
             raise ValueError("Mobility.metrics is empty; choose from " + str(list(METRICS)))
         for m in self.metrics:
@@ -174,17 +233,49 @@ class Mobility:
             if METRICS[m][2] and not self.slips:
                 raise ValueError(f"Mobility.metrics: {m!r} needs at least one slip in slips")
 
+    def __repr__(self) -> str:
+        # the dataclass form; ``soil`` only when given (the fingerprint of a sweep on the
+        # plain soil is the same as before templates existed)
+        shown = [f.name for f in dataclasses.fields(self)
+                 if f.name != "soil" or self.soil is not None]
+        return f"Mobility({', '.join(f'{n}={getattr(self, n)!r}' for n in shown)})"
+
     # ------------------------------------------------------------------ protocol
     @property
     def input_names(self) -> tuple[str, ...]:
-        """Sample variables this model reads (soil fields, gear fields, load, slope)."""
-        return SOIL_FIELDS + gear_fields(self.gear) + ("load", "slope")
+        """Sample variables this model reads (soil fields, the template's law parameters,
+        gear fields, load, slope)."""
+        return SOIL_FIELDS + law_inputs(self.soil) + gear_fields(self.gear) + ("load", "slope")
 
     @property
     def required_inputs(self) -> tuple[str, ...]:
         g = tuple(f.name for f in dataclasses.fields(gear_class(self.gear))
                   if f.default is dataclasses.MISSING)
-        return ("c", "phi", "k_c", "k_phi", "n", "K") + g + ("load",)
+        soil = ("c", "phi", "k_c", "k_phi", "n", "K") if self.soil is None else ()
+        return soil + g + ("load",)
+
+    def domain(self, name: str):
+        """``(lo, hi, lo_open, hi_open)`` of input ``name``, or None (any finite value)."""
+        return domain(name, self.soil)
+
+    def placeholder(self, name: str) -> float:
+        """The value an input takes in a sample outside the valid domain."""
+        if "." in name:
+            field, param = name.split(".")
+            return getattr(getattr(self.soil, field), param)
+        return _PLACEHOLDER.get(name, 1.0)
+
+    def make_soil(self, values: dict[str, Any]):
+        """The soil of one sample: the template (or a plain Soil) with ``values`` (soil fields
+        and dotted law parameters) replacing its own."""
+        from ..soil import Soil
+
+        fields = {k: values[k] for k in SOIL_FIELDS if k in values}
+        soil = Soil(**fields) if self.soil is None else dataclasses.replace(self.soil, **fields)
+        for name in law_inputs(self.soil):
+            if name in values:
+                soil = with_law_parameter(soil, name, values[name])
+        return soil
 
     #: outputs whose pathwise gradient is not reported by sensitivities
     nondifferentiable = ("speed_made_good", "peak_slip", "required_slip", "status")
@@ -197,22 +288,11 @@ class Mobility:
 
     def __call__(self, x: dict[str, Any], *, smooth: bool = False) -> dict[str, Any]:
         """Metrics of one sample ``x`` (dict of scalars). ``smooth``: logistic ``go``."""
-        from ..soil import Soil
-        from ..steady import steady_state
+        from .. import steady_state
 
         dtype = jnp.result_type(float)
-        valid = jnp.asarray(True)
-        safe = {}
-        for name in self.input_names:
-            if name not in x:
-                continue
-            v = jnp.asarray(x[name], dtype=dtype)
-            ok = _in_domain(name, v)
-            valid &= ok
-            safe[name] = v
-        for name in safe:  # double-where: every input replaced where any input is invalid
-            safe[name] = jnp.where(valid, safe[name], _PLACEHOLDER.get(name, 1.0))
-        soil = Soil(**{k: safe[k] for k in SOIL_FIELDS if k in safe})
+        safe, valid = self._safe_inputs(x, dtype)
+        soil = self.make_soil(safe)
         gcls = gear_class(self.gear)
         gear = gcls(**{k: safe[k] for k in gear_fields(self.gear) if k in safe})
         weight = safe["load"]
@@ -234,28 +314,67 @@ class Mobility:
             if METRICS[m][2]:
                 out[m] = per_slip[m][:ns]
         if need_peak:
-            grid = jnp.asarray(self.peak_slips, dtype=dtype)
-            g = dpw[ns:]
-            peak = jnp.max(g)
-            sin_a = jnp.sin(alpha)
-            margin = g - sin_a
-            enough = margin > 0
-            go = jnp.any(enough)
-            j = jnp.argmax(enough)  # first grid slip that climbs
-            jm = jnp.maximum(j - 1, 0)
-            frac = jnp.clip(safe_div(-margin[jm], margin[j] - margin[jm]), 0.0, 1.0)
-            istar = jnp.where(j == 0, grid[0], grid[jm] + frac * (grid[j] - grid[jm]))
-            istar = jnp.where(go, istar, 1.0)
-            values = {
-                "peak_drawbar_pull_coefficient": peak,
-                "peak_slip": grid[jnp.argmax(g)],
-                "go": (jax.nn.sigmoid((peak - sin_a) / self.go_smoothing) if smooth else go),
-                "required_slip": istar,
-                "speed_made_good": jnp.where(go, self.speed * (1.0 - istar), 0.0),
-            }
+            values = self._slope_metrics(dpw[ns:], alpha, smooth, dtype)
             for m in self.metrics:
                 if m in values:
                     out[m] = values[m]
         st = jnp.max(op.status).astype(jnp.int32)
         out["status"] = jnp.where(valid, st, jnp.int32(_status.INVALID))
         return out
+
+    def _safe_inputs(self, x, dtype):
+        """The sample's inputs, every one replaced by its placeholder where any input lies
+        outside its domain (double-where: finite values and gradients), and that validity."""
+        valid = jnp.asarray(True)
+        safe = {}
+        for name in self.input_names:
+            if name not in x:
+                continue
+            v = jnp.asarray(x[name], dtype=dtype)
+            ok = _in_domain(name, v, self.soil)
+            valid &= ok
+            safe[name] = v
+        for name in safe:
+            safe[name] = jnp.where(valid, safe[name], self.placeholder(name))
+        return safe, valid
+
+    def _slope_metrics(self, g, alpha, smooth, dtype):
+        """Peak DP/W, go/no-go, required slip and speed made good from DP/W ``g`` on the
+        ``peak_slips`` grid at slope ``alpha`` (module docstring)."""
+        grid = jnp.asarray(self.peak_slips, dtype=dtype)
+        peak = jnp.max(g)
+        sin_a = jnp.sin(alpha)
+        margin = g - sin_a
+        enough = margin > 0
+        go = jnp.any(enough)
+        j = jnp.argmax(enough)  # first grid slip that climbs
+        jm = jnp.maximum(j - 1, 0)
+        frac = jnp.clip(safe_div(-margin[jm], margin[j] - margin[jm]), 0.0, 1.0)
+        istar = jnp.where(j == 0, grid[0], grid[jm] + frac * (grid[j] - grid[jm]))
+        istar = jnp.where(go, istar, 1.0)
+        return {
+            "peak_drawbar_pull_coefficient": peak,
+            "peak_slip": grid[jnp.argmax(g)],
+            "go": (jax.nn.sigmoid((peak - sin_a) / self.go_smoothing) if smooth else go),
+            "required_slip": istar,
+            "speed_made_good": jnp.where(go, self.speed * (1.0 - istar), 0.0),
+        }
+
+
+def _template(soil):
+    """The template soil with every leaf a Python float (hashable, a stable repr), or None."""
+    if soil is None:
+        return None
+    from ..soil import Soil
+
+    if not isinstance(soil, Soil):
+        raise ValueError(f"Mobility.soil = {soil!r} is not a jaxterra.Soil (a template soil)")
+
+    def scalar(x):
+        arr = np.asarray(x)
+        if arr.ndim or not np.issubdtype(arr.dtype, np.number):
+            raise ValueError(f"Mobility.soil: every value of the template soil must be a "
+                             f"scalar number (samples vary them), got {x!r}")
+        return float(arr)
+
+    return jax.tree_util.tree_map(scalar, soil)

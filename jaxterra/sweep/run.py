@@ -1,11 +1,12 @@
-"""Execution of a sweep: chunked ``vmap``, sharding over devices, resumable results and
-sensitivities."""
+"""Execution of a sweep: chunked ``vmap``, sharding over devices, resumable results.
+
+The sweep's definition is :class:`~jaxterra.sweep.SweepSpec` (:mod:`jaxterra.sweep.spec`);
+pathwise sensitivities are in :mod:`jaxterra.sweep.pathwise` (re-exported here).
+"""
 
 from __future__ import annotations
 
 import dataclasses
-import hashlib
-import json
 import math
 import os
 import sys
@@ -21,114 +22,16 @@ from jax.sharding import Mesh, PartitionSpec
 from .. import status as _status
 from . import store
 from .mobility import METRICS, Mobility
+from .pathwise import Sensitivities as Sensitivities
+from .pathwise import sensitivities as sensitivities
 from .sampling import SampleSpec
+from .spec import _CACHE, SweepSpec, _call_model, _model_name, _structure_key
 from .stats import summarize
 
 __all__ = ["SweepSpec", "SweepResult", "Sensitivities", "run_sweep", "sensitivities",
            "load_results"]
 
 _AXIS = "samples"
-
-
-@dataclasses.dataclass(frozen=True)
-class SweepSpec:
-    """Everything that defines a sweep's results.
-
-    Parameters
-    ----------
-    samples : what to sample (:class:`~jaxterra.sweep.SampleSpec`)
-    model : the per-sample model: a :class:`~jaxterra.sweep.Mobility` (default) or any
-        function ``model(x: dict[str, scalar]) -> dict[str, array]`` of one sample, traceable
-        by JAX; an output named ``status`` (int32, :mod:`jaxterra.status`) marks samples to
-        exclude from summaries
-    n_samples : number of samples, > 0
-    seed : seed of ``jax.random.PRNGKey`` [-], >= 0
-    chunk_size : samples per compiled batch, > 0; sets the memory bound (a chunk's inputs,
-        intermediates and outputs live at once) and the granularity of resumption
-    config : the JSON config this spec came from (recorded in the manifest), or None
-    """
-
-    samples: SampleSpec
-    model: Any = None
-    n_samples: int = 1000
-    seed: int = 0
-    chunk_size: int = 65536
-    config: dict | None = None
-
-    def __post_init__(self) -> None:
-        if self.model is None:
-            object.__setattr__(self, "model", Mobility())
-        for name, lo in (("n_samples", 1), ("chunk_size", 1), ("seed", 0)):
-            v = getattr(self, name)
-            if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < lo:
-                raise ValueError(f"SweepSpec.{name} = {v!r} must be an integer >= {lo}")
-        if self.n_samples >= 2**32:
-            raise ValueError(f"SweepSpec.n_samples = {self.n_samples} must be < 2**32")
-        if isinstance(self.model, Mobility):
-            missing = [n for n in self.model.required_inputs if n not in self.samples.variables]
-            if missing:
-                raise ValueError(f"the sweep samples no value for {missing} (needed by the model)")
-            extra = [n for n in self.samples.variables if n not in self.model.input_names]
-            if extra:
-                raise ValueError(
-                    f"sampled variable(s) {extra} are not inputs of the model; known inputs: "
-                    f"{list(self.model.input_names)}"
-                )
-        elif not callable(self.model):
-            raise ValueError(f"SweepSpec.model = {self.model!r} is not callable")
-
-    @property
-    def n_chunks(self) -> int:
-        return -(-self.n_samples // self.chunk_size)
-
-    def replace(self, **changes) -> SweepSpec:
-        return dataclasses.replace(self, **changes)
-
-    @classmethod
-    def from_config(cls, config: dict) -> SweepSpec:
-        """Build and validate a spec from a config dict (see :mod:`jaxterra.sweep.config`)."""
-        from .config import spec_from_config
-
-        return spec_from_config(config)
-
-    @classmethod
-    def from_json(cls, path: str) -> SweepSpec:
-        """Read a JSON config file and build the spec."""
-        from .config import read_config
-
-        return read_config(path)
-
-    def fingerprint(self) -> str:
-        """Hash of everything that determines the results (compared when resuming)."""
-        return hashlib.sha256(json.dumps(self._identity(), sort_keys=True).encode()).hexdigest()
-
-    def _identity(self) -> dict:
-        return {
-            "variables": {k: d.to_config() for k, d in self.samples.variables.items()},
-            "correlated": list(self.samples.correlated),
-            "correlation": (None if self.samples.correlation is None
-                            else np.asarray(self.samples.correlation).tolist()),
-            "model": _model_name(self.model),
-            "n_samples": self.n_samples, "seed": self.seed, "chunk_size": self.chunk_size,
-            "dtype": str(jnp.dtype(jnp.result_type(float))),
-        }
-
-
-def _model_name(model) -> str:
-    if isinstance(model, Mobility):
-        return repr(model)
-    f = getattr(model, "func", model)
-    return f"{getattr(f, '__module__', '?')}.{getattr(f, '__qualname__', repr(f))}"
-
-
-def _call_model(model, x, smooth: bool):
-    if isinstance(model, Mobility):
-        y = model(x, smooth=smooth)
-    else:
-        y = dict(model(x))
-    if "status" not in y:
-        y["status"] = jnp.int32(_status.CONVERGED)
-    return y
 
 
 @dataclasses.dataclass
@@ -183,17 +86,9 @@ def load_results(out_dir: str, *, allow_partial: bool = False) -> SweepResult:
 
 
 # ---------------------------------------------------------------------------- execution
+# ---------------------------------------------------------------------------- execution
 def _mesh(devices) -> Mesh:
     return Mesh(np.asarray(devices), (_AXIS,))
-
-
-_CACHE: dict = {}
-
-
-def _structure_key(samples: SampleSpec, model, devices) -> tuple:
-    # what the compiled chunk function depends on beyond its (traced) arguments
-    return (samples.names, samples.random_names, samples.correlation is None, model,
-            tuple(devices))
 
 
 def _chunk_function(samples: SampleSpec, model, mesh: Mesh | None):
@@ -277,6 +172,126 @@ def _column_schema(spec: SweepSpec, fn, key, dists, chol, width: int) -> dict[st
     return cols
 
 
+@dataclasses.dataclass
+class _Plan:
+    """What every chunk of one run shares: the compiled function, its arguments, the width."""
+
+    spec: SweepSpec
+    fn: Any
+    key: Any
+    dists: Any
+    chol: Any
+    width: int
+    manifest: dict
+
+    def dispatch(self, c: int):
+        """Start chunk c (asynchronous)."""
+        cs = self.spec.chunk_size
+        idx = np.arange(c * cs, c * cs + self.width, dtype=np.int64) % (2**32)
+        return self.fn(self.key, self.dists, self.chol, jnp.asarray(idx.astype(np.uint32)))
+
+    def columns(self, c: int, fut) -> dict[str, np.ndarray]:
+        """The columns of chunk c from its (finished) result, padding dropped."""
+        x, y = jax.device_get(fut)
+        n = _chunk_len(self.spec, c)
+        start = c * self.spec.chunk_size
+        cols = {"index": np.arange(start, start + n, dtype=np.int64)}
+        for k, v in x.items():
+            cols[k] = np.asarray(v)[:n]
+        for k, v in y.items():
+            cols[k] = np.asarray(v)[:n]
+        return cols
+
+
+def _plan(spec: SweepSpec, devices) -> _Plan:
+    """Compile (or reuse) the chunk function for ``devices`` and describe the results."""
+    mesh = _mesh(devices)
+    ndev = len(devices)
+    cs = spec.chunk_size
+    # samples computed per call: the chunk (or the whole sweep if smaller), padded to a
+    # multiple of the device count
+    width = -(-min(cs, spec.n_samples) // ndev) * ndev
+    fn = _chunk_function(spec.samples, spec.model, mesh)
+    key = jax.random.PRNGKey(spec.seed)
+    dists = spec.samples.distributions()
+    dtype = jnp.result_type(float)
+    chol = jnp.asarray(spec.samples.cholesky(), dtype=dtype)
+    schema = _column_schema(spec, fn, key, dists, chol, width)
+    manifest = {
+        "format": store.FORMAT, "format_version": store.FORMAT_VERSION,
+        "n_samples": spec.n_samples, "chunk_size": cs, "n_chunks": spec.n_chunks,
+        "seed": spec.seed, "dtype": str(jnp.dtype(dtype)), "config": spec.config,
+        "fingerprint": spec.fingerprint(), "model": _model_name(spec.model),
+        "slips": list(spec.model.slips) if isinstance(spec.model, Mobility) else None,
+        "columns": schema,
+    }
+    return _Plan(spec, fn, key, dists, chol, width, manifest)
+
+
+def _completed(out_dir: str | None, manifest: dict, overwrite: bool, pidx: int) -> set[int]:
+    """Chunks of this sweep already on disk (resume); a different sweep's are refused, or
+    removed with ``overwrite``. Process 0 writes the manifest."""
+    done: set[int] = set()
+    if out_dir is None:
+        return done
+    if os.path.exists(os.path.join(out_dir, "manifest.json")):
+        old = store.read_manifest(out_dir)
+        if old.get("fingerprint") != manifest["fingerprint"]:
+            if not overwrite:
+                raise ValueError(
+                    f"{out_dir} holds the results of a different sweep (fingerprint "
+                    f"{old.get('fingerprint', '?')[:12]} != {manifest['fingerprint'][:12]}); "
+                    "use another directory or overwrite=True"
+                )
+            for c in store.completed_chunks(out_dir):
+                os.unlink(store.chunk_path(out_dir, c))
+        else:
+            done = store.completed_chunks(out_dir)
+    if pidx == 0:
+        os.makedirs(os.path.join(out_dir, "chunks"), exist_ok=True)
+        store.write_manifest(out_dir, manifest)
+        store.remove_stale_temporaries(out_dir)
+    return done
+
+
+def _run_chunks(plan: _Plan, todo: list[int], out_dir, prog, on_chunk) -> dict:
+    """Run the chunks ``todo``, each stored (or kept in memory) while the next one runs."""
+    spec = plan.spec
+    memory: dict[int, dict[str, np.ndarray]] = {}
+
+    def finish(c, fut):
+        cols = plan.columns(c, fut)
+        n = len(cols["index"])
+        if out_dir is not None:
+            store.write_chunk(out_dir, c, cols)
+        else:
+            memory[c] = cols
+        prog.update(n, final=(c == todo[-1]))
+        if on_chunk is not None:
+            on_chunk({"chunk": c, "start": c * spec.chunk_size,
+                      "stop": c * spec.chunk_size + n, "done": prog.done_samples,
+                      "total": spec.n_samples})
+
+    pending = None
+    for c in todo:  # a loop over chunks; each chunk is one compiled vmap call
+        fut = plan.dispatch(c)  # asynchronous: the next chunk runs while the last one is stored
+        if pending is not None:
+            finish(*pending)
+        pending = (c, fut)
+    if pending is not None:
+        finish(*pending)
+    return memory
+
+
+def _wait_for_all(out_dir: str, n_chunks: int, wait_timeout: float) -> None:
+    """With several processes: wait until every chunk of the sweep is on disk."""
+    t0 = time.perf_counter()
+    while len(store.completed_chunks(out_dir)) < n_chunks:
+        if time.perf_counter() - t0 > wait_timeout:
+            raise TimeoutError(f"{out_dir}: other processes' chunks did not appear")
+        time.sleep(0.5)
+
+
 def run_sweep(
     spec: SweepSpec,
     out_dir: str | None = None,
@@ -330,248 +345,21 @@ def run_sweep(
     if pcount > 1 and out_dir is None:
         raise ValueError("a sweep over several processes needs a shared out_dir")
     devices = list(jax.local_devices() if devices is None else devices)
-    mesh = _mesh(devices)
-    ndev = len(devices)
-    cs = spec.chunk_size
-    # samples computed per call: the chunk (or the whole sweep if smaller), padded to a
-    # multiple of the device count
-    width = -(-min(cs, spec.n_samples) // ndev) * ndev
-    fn = _chunk_function(spec.samples, spec.model, mesh)
-    key = jax.random.PRNGKey(spec.seed)
-    dists = spec.samples.distributions()
-    dtype = jnp.result_type(float)
-    chol = jnp.asarray(spec.samples.cholesky(), dtype=dtype)
-    schema = _column_schema(spec, fn, key, dists, chol, width)
-    manifest = {
-        "format": store.FORMAT, "format_version": store.FORMAT_VERSION,
-        "n_samples": spec.n_samples, "chunk_size": cs, "n_chunks": spec.n_chunks,
-        "seed": spec.seed, "dtype": str(jnp.dtype(dtype)), "config": spec.config,
-        "fingerprint": spec.fingerprint(), "model": _model_name(spec.model),
-        "slips": list(spec.model.slips) if isinstance(spec.model, Mobility) else None,
-        "columns": schema,
-    }
-
-    done: set[int] = set()
-    if out_dir is not None:
-        mpath = os.path.join(out_dir, "manifest.json")
-        if os.path.exists(mpath):
-            old = store.read_manifest(out_dir)
-            if old.get("fingerprint") != manifest["fingerprint"]:
-                if not overwrite:
-                    raise ValueError(
-                        f"{out_dir} holds the results of a different sweep (fingerprint "
-                        f"{old.get('fingerprint', '?')[:12]} != {manifest['fingerprint'][:12]}); "
-                        "use another directory or overwrite=True"
-                    )
-                for c in store.completed_chunks(out_dir):
-                    os.unlink(store.chunk_path(out_dir, c))
-            else:
-                done = store.completed_chunks(out_dir)
-        if pidx == 0:
-            os.makedirs(os.path.join(out_dir, "chunks"), exist_ok=True)
-            store.write_manifest(out_dir, manifest)
-            store.remove_stale_temporaries(out_dir)
+    plan = _plan(spec, devices)
+    done = _completed(out_dir, plan.manifest, overwrite, pidx)
     mine = [c for c in range(spec.n_chunks) if c % pcount == pidx]
     todo = [c for c in mine if c not in done]
-    memory: dict[int, dict[str, np.ndarray]] = {}
     prog = _Progress(progress, spec.n_chunks, spec.n_samples)
     prog.start(len(done), sum(_chunk_len(spec, c) for c in done), len(todo))
-
-    def dispatch(c):
-        idx = np.arange(c * cs, c * cs + width, dtype=np.int64) % (2**32)
-        return fn(key, dists, chol, jnp.asarray(idx.astype(np.uint32)))
-
-    def finish(c, fut):
-        x, y = jax.device_get(fut)
-        n = _chunk_len(spec, c)
-        cols = {"index": np.arange(c * cs, c * cs + n, dtype=np.int64)}
-        for k, v in x.items():
-            cols[k] = np.asarray(v)[:n]
-        for k, v in y.items():
-            cols[k] = np.asarray(v)[:n]
-        if out_dir is not None:
-            store.write_chunk(out_dir, c, cols)
-        else:
-            memory[c] = cols
-        prog.update(n, final=(c == todo[-1]))
-        if on_chunk is not None:
-            on_chunk({"chunk": c, "start": c * cs, "stop": c * cs + n,
-                      "done": prog.done_samples, "total": spec.n_samples})
-
-    pending = None
-    for c in todo:  # a loop over chunks; each chunk is one compiled vmap call
-        fut = dispatch(c)  # asynchronous: the next chunk runs while the last one is stored
-        if pending is not None:
-            finish(*pending)
-        pending = (c, fut)
-    if pending is not None:
-        finish(*pending)
-
+    memory = _run_chunks(plan, todo, out_dir, prog, on_chunk)
     if out_dir is None:
         cols = {k: np.concatenate([memory[c][k] for c in sorted(memory)], axis=0)
-                for k in schema}
-        return SweepResult(cols, manifest, None)
+                for k in plan.manifest["columns"]}
+        return SweepResult(cols, plan.manifest, None)
     if pcount > 1:
-        t0 = time.perf_counter()
-        while len(store.completed_chunks(out_dir)) < spec.n_chunks:
-            if time.perf_counter() - t0 > wait_timeout:
-                raise TimeoutError(f"{out_dir}: other processes' chunks did not appear")
-            time.sleep(0.5)
+        _wait_for_all(out_dir, spec.n_chunks, wait_timeout)
     return load_results(out_dir)
 
 
 def _chunk_len(spec: SweepSpec, c: int) -> int:
     return min(spec.chunk_size, spec.n_samples - c * spec.chunk_size)
-
-
-# ---------------------------------------------------------------------------- sensitivities
-@dataclasses.dataclass
-class Sensitivities:
-    """Pathwise gradients of sample means with respect to distribution parameters.
-
-    Attributes
-    ----------
-    mean : metric -> sample mean over the converged samples (array for per-slip metrics)
-    gradient : metric -> variable -> parameter -> d mean / d parameter (same shape as the mean)
-    n_used : number of converged samples the means are over
-    not_differentiable : metrics left out, with the reason
-    parameters : variable -> parameter -> the parameter's value
-    """
-
-    mean: dict[str, np.ndarray]
-    gradient: dict[str, dict[str, dict[str, np.ndarray]]]
-    n_used: int
-    not_differentiable: dict[str, str]
-    parameters: dict[str, dict[str, float]]
-    kinds: dict[str, str] = dataclasses.field(default_factory=dict)
-
-    def scale(self, variable: str, parameter: str) -> float:
-        """Factor turning d mean / d parameter into the change of the mean for a 100 %
-        relative change of the parameter: |value|, except for a log-normal's mu, whose
-        derivative already is per relative change of the median exp(mu) (scale 1); 0 for an
-        infinite value (an open truncation bound)."""
-        if self.kinds.get(variable) == "lognormal" and parameter == "mu":
-            return 1.0
-        val = self.parameters[variable][parameter]
-        return abs(val) if math.isfinite(val) else 0.0
-
-    def rows(self, scaled: bool = False) -> list[dict[str, Any]]:
-        """Flat rows ``{"metric", "variable", "parameter", "value"}`` (``scaled``: gradient
-        times :meth:`scale`, the change of the mean per relative change)."""
-        out = []
-        for m, per_var in self.gradient.items():
-            for v, per_p in per_var.items():
-                for p, g in per_p.items():
-                    g = np.asarray(g) * (self.scale(v, p) if scaled else 1.0)
-                    out.append({"metric": m, "variable": v, "parameter": p,
-                                "value": g.tolist()})
-        return out
-
-
-def sensitivities(
-    spec: SweepSpec,
-    *,
-    n_samples: int | None = None,
-    chunk_size: int | None = None,
-    metrics: list[str] | None = None,
-    variables: list[str] | None = None,
-    progress: bool = False,
-) -> Sensitivities:
-    """Gradients of each metric's sample mean with respect to every distribution parameter.
-
-    The pathwise (reparameterisation) estimator: every sample is a differentiable function
-    x = F(z; theta) of the distribution parameters theta at fixed latent normals z (see
-    :mod:`jaxterra.sweep.distributions`), so d/dtheta (1/N) sum_k m(x_k) =
-    (1/N) sum_k dm/dx dx/dtheta, computed by forward-mode AD (``jax.jacfwd``, one tangent per
-    parameter, which for the dozen or so parameters of a soil model compiles faster than
-    reverse mode) through the sampler and the model (for :class:`~jaxterra.sweep.Mobility`,
-    through :func:`jaxterra.steady_state` and its implicit sinkage derivative), chunk by chunk.
-    It is the exact derivative of the sample mean with common random numbers, and an
-    unbiased estimate of the derivative of the expectation for metrics that are continuous in
-    the inputs. The go/no-go indicator is replaced by its logistic smoothing (see
-    :class:`~jaxterra.sweep.Mobility`); metrics with jumps (``speed_made_good``) and integer
-    outputs are left out. Means are over converged samples (the mask is held fixed).
-
-    Parameters
-    ----------
-    spec : the sweep (its model and distributions; ``n_samples`` and ``chunk_size`` unless
-        given here)
-    n_samples : samples to average over (default ``spec.n_samples``)
-    chunk_size : samples per compiled batch (default ``spec.chunk_size``)
-    metrics : which outputs (default: every differentiable floating output)
-    variables : which variables' parameters to differentiate with respect to (default all,
-        fixed ones included: the derivative with respect to a fixed value)
-    progress : print one line per chunk to stderr
-    """
-    n = spec.n_samples if n_samples is None else int(n_samples)
-    cs = min(spec.chunk_size if chunk_size is None else int(chunk_size), n)
-    samples, model = spec.samples, spec.model
-    key = jax.random.PRNGKey(spec.seed)
-    dists = samples.distributions()
-    dtype = jnp.result_type(float)
-    chol = jnp.asarray(samples.cholesky(), dtype=dtype)
-    nondiff = dict.fromkeys(getattr(model, "nondifferentiable", ("status",)),
-                            "not differentiable (jumps or integer)")
-    probe = jax.eval_shape(
-        jax.vmap(lambda i: _call_model(model, samples.sample_one(key, i, dists, chol), True)),
-        jax.ShapeDtypeStruct((1,), jnp.uint32))
-    names = []
-    for k, v in probe.items():
-        if k in nondiff or (metrics is not None and k not in metrics):
-            continue
-        if not jnp.issubdtype(v.dtype, jnp.floating):
-            nondiff[k] = "not a floating output"
-            continue
-        names.append(k)
-    nondiff.pop("status", None)
-    nondiff = {k: v for k, v in nondiff.items() if k in probe}
-
-    wrt = list(dists) if variables is None else list(variables)
-    for v in wrt:
-        if v not in dists:
-            raise ValueError(f"sensitivities: variable {v!r} is not sampled; known {list(dists)}")
-    theta = {v: {p: jnp.asarray(val, dtype) for p, val in dists[v].params().items()}
-             for v in wrt}
-    const = {v: d for v, d in dists.items() if v not in wrt}
-
-    types = {v: type(d) for v, d in dists.items()}
-
-    def sums(th, const, key, chol, idx, w):
-        # distributions rebuilt from plain dicts of (traced) parameters: gradients come back
-        # as plain dicts, never as (validated) distribution objects
-        d = {v: (types[v](**th[v]) if v in th else const[v]) for v in types}
-        y = jax.vmap(lambda i: _call_model(model, samples.sample_one(key, i, d, chol), True))(idx)
-        ok = (y["status"] == _status.CONVERGED) & w
-        s = {}
-        for k in names:
-            okk = ok.reshape(ok.shape + (1,) * (y[k].ndim - 1))
-            s[k] = jnp.sum(jnp.where(okk, y[k], 0.0), axis=0)
-        return s, (s, jnp.sum(ok))
-
-    ckey = (("sens", tuple(names), tuple(wrt), tuple(types.items()))
-            + _structure_key(samples, model, ()))
-    jac = _CACHE.get(ckey)
-    if jac is None:
-        jac = _CACHE[ckey] = jax.jit(jax.jacfwd(sums, has_aux=True))
-    total_s = None
-    total_g = None
-    used = 0
-    for c in range(-(-n // cs)):
-        idx = np.arange(c * cs, (c + 1) * cs, dtype=np.int64)
-        w = idx < n
-        g, (s, k) = jac(theta, const, key, chol, jnp.asarray(idx.astype(np.uint32)), jnp.asarray(w))
-        g, s, k = jax.device_get((g, s, k))
-        used += int(k)
-        total_s = s if total_s is None else jax.tree.map(np.add, total_s, s)
-        total_g = g if total_g is None else jax.tree.map(np.add, total_g, g)
-        if progress:
-            print(f"sensitivities: chunk {c + 1}/{-(-n // cs)}", file=sys.stderr, flush=True)
-    denom = max(used, 1)
-    mean = {k: np.asarray(v) / denom for k, v in total_s.items()}
-    grad: dict[str, dict[str, dict[str, np.ndarray]]] = {}
-    for m in names:
-        grad[m] = {}
-        for var, per_p in total_g[m].items():
-            grad[m][var] = {p: np.asarray(val) / denom for p, val in per_p.items()}
-    params = {v: {p: float(val) for p, val in dists[v].params().items()} for v in wrt}
-    return Sensitivities(mean, grad, used, nondiff, params, {v: dists[v].kind for v in wrt})

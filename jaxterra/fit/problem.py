@@ -1,0 +1,326 @@
+"""The least-squares problem of a fit: named leaves, the model, the scaled residuals, set-up.
+
+The problem: find the free parameters x (a subset of the named leaves of a pytree such as a
+:class:`~jaxterra.Soil`) minimising 0.5 ||r(x)||^2, with residuals scaled per quantity
+
+    r = (DP_model - DP) / W,   (z_model - z) / z_scale,   (T_model - T) / (W r),
+
+over every measured slip of every test in the fit. Parameters are bounded through smooth maps
+x = x(u) (:mod:`jaxterra.fit._transforms`); the optimisers (:mod:`jaxterra.fit.solvers`) work
+on unconstrained u.
+
+A leaf is named by its path of fields and keys joined by dots: ``"c"``, ``"soil.phi"``,
+``"distribution.n1"``, and a soil law's own parameter ``"pressure_sinkage.m"`` or
+``"shear.residual_ratio"`` (the law objects are fields of :class:`~jaxterra.Soil`).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import functools
+from collections.abc import Callable
+from typing import Any, NamedTuple
+
+import jax
+import jax.numpy as jnp
+import numpy as np
+
+from ..soil import Soil
+from ._data import QUANTITIES, MeasuredTest
+from ._transforms import bound_for
+
+__all__ = ["Prediction", "SteadyModel", "steady_model", "residual_function", "get_leaf",
+           "set_leaf", "SOIL_PARAMETERS"]
+
+#: the six classical soil parameters (the default ``free`` of a fit)
+SOIL_PARAMETERS = ("c", "phi", "k_c", "k_phi", "n", "K")
+
+
+class Prediction(NamedTuple):
+    """Model output for one test: arrays over its slips (S,)."""
+
+    drawbar_pull: Any
+    sinkage: Any
+    torque: Any
+    status: Any = 0
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class SteadyModel:
+    """The default model: :func:`jaxterra.steady_state` of the test's running gear at its load
+    and slips. ``params`` is a :class:`Soil`, or a dict with key ``"soil"`` and optionally
+    ``"distribution"`` (fitted leaves of a stress-distribution pytree); ``options`` are passed
+    on to ``steady_state`` (e.g. ``distribution=``, ``rule=``)."""
+
+    options: tuple = ()
+
+    def __call__(self, params, test: MeasuredTest) -> Prediction:
+        from .. import steady_state  # the contact models
+        kw = dict(self.options)
+        if isinstance(params, dict):
+            soil = params["soil"]
+            if "distribution" in params:
+                kw["distribution"] = params["distribution"]
+        else:
+            soil = params
+        op = steady_state(soil, test.gear, test.load, test.slip, **kw)
+        return Prediction(op.drawbar_pull, op.sinkage, op.torque, op.status)
+
+
+@functools.cache
+def steady_model(**options) -> SteadyModel:
+    """A cached :class:`SteadyModel` (same options -> same object -> no recompilation)."""
+    return SteadyModel(tuple(sorted(options.items())))
+
+
+# ----------------------------------------------------------------------------- named leaves
+def _split(obj, name):
+    parts = name.split(".")
+    if not isinstance(obj, Soil) and isinstance(obj, dict) and parts[0] not in obj \
+            and "soil" in obj:
+        parts = ["soil"] + parts
+    return parts
+
+
+def get_leaf(obj, name: str):
+    """The leaf ``name`` ("c", "soil.phi", "distribution.n1", "pressure_sinkage.m") of a pytree
+    of dataclasses and dicts; a bare soil name inside a dict with key "soil" refers to that
+    soil."""
+    for p in _split(obj, name):
+        if isinstance(obj, dict):
+            if p not in obj:
+                raise ValueError(f"fit: parameter {name!r}: no key {p!r}")
+            obj = obj[p]
+        else:
+            if not hasattr(obj, p):
+                raise ValueError(f"fit: parameter {name!r}: {type(obj).__name__} has no "
+                                 f"field {p!r}")
+            obj = getattr(obj, p)
+    return obj
+
+
+def set_leaf(obj, name: str, value):
+    """A copy of ``obj`` with leaf ``name`` replaced (see :func:`get_leaf`)."""
+    def rec(o, parts):
+        if not parts:
+            return value
+        p, rest = parts[0], parts[1:]
+        if isinstance(o, dict):
+            return {**o, p: rec(o[p], rest)}
+        return dataclasses.replace(o, **{p: rec(getattr(o, p), rest)})
+    return rec(obj, _split(obj, name))
+
+
+def _check_leaf(obj, name: str) -> None:
+    """Raise unless ``name`` names a numeric leaf of ``obj`` (not a law or another pytree)."""
+    leaf = get_leaf(obj, name)  # raises for unknown names
+    if dataclasses.is_dataclass(leaf):
+        fields = [f.name for f in dataclasses.fields(leaf) if not f.metadata.get("static")]
+    elif isinstance(leaf, dict):
+        fields = list(leaf)
+    else:
+        return
+    hint = (f"; name one of its parameters: {', '.join(f'{name}.{f}' for f in fields)}"
+            if fields else "; it has no parameters of its own")
+    raise ValueError(f"fit: parameter {name!r} is a {type(leaf).__name__}, not a number" + hint)
+
+
+# ----------------------------------------------------------------------------- the problem
+@dataclasses.dataclass(frozen=True)
+class _Problem:
+    names: tuple
+    bounds: tuple
+    model: Callable
+    quantities: tuple
+    weights: tuple
+    jacobian: str = "fwd"
+
+    def build(self, u, base):
+        obj = base
+        for k, (name, b) in enumerate(zip(self.names, self.bounds)):
+            obj = set_leaf(obj, name, b.to_x(u[..., k]))
+        return obj
+
+    def to_x(self, u):
+        return jnp.stack([b.to_x(u[..., k]) for k, b in enumerate(self.bounds)], -1)
+
+    def dx_du(self, u):
+        return jnp.stack([b.dx_du(u[..., k]) for k, b in enumerate(self.bounds)], -1)
+
+    def to_u(self, x):
+        return jnp.stack([b.to_u(x[..., k]) for k, b in enumerate(self.bounds)], -1)
+
+
+def _scale(test, q):
+    """Residual scale of quantity q, shaped like the test's slips."""
+    shape = jnp.shape(test.slip)
+
+    def per_test(x):  # (G,) -> (G, 1)
+        return jnp.reshape(x, jnp.shape(x) + (1,) * (len(shape) - jnp.ndim(x)))
+    if q == "drawbar_pull":
+        return test.load
+    if q == "sinkage":
+        return jnp.broadcast_to(per_test(test.sinkage_scale), shape)
+    return test.load * per_test(test.length_scale)
+
+
+def _group(tests, axis):
+    """Tests of one kind of running gear stacked into groups along ``axis`` (0 for single
+    tests, 1 for batched ones), so the model is traced once per group."""
+    groups: dict = {}
+    for t in tests:
+        t = t.replace(name="")
+        key = (jax.tree_util.tree_structure(t), np.shape(t.slip)[axis])
+        groups.setdefault(key, []).append(t)
+    return tuple(jax.tree_util.tree_map(lambda *xs: jnp.stack([jnp.asarray(x) for x in xs],
+                                                              axis), *g)
+                 for g in groups.values())
+
+
+def _call_model(model, obj, test):
+    pred = model(obj, test)
+    shape = jnp.shape(test.slip)
+    return Prediction(*(jnp.broadcast_to(jnp.asarray(x), shape) for x in pred[:3]),
+                      status=jnp.broadcast_to(jnp.asarray(pred.status, jnp.int32), shape))
+
+
+def _parts(problem, u, tests, base):
+    """Per-quantity lists of (scaled residual, scaled measurement, mask, R^2 factor) and model
+    statuses; ``u = None``: no model evaluation (the residual slot holds the measurement)."""
+    obj = problem.build(u, base) if u is not None else None
+    out = {q: [] for q in problem.quantities}
+    statuses = []
+    for t in tests:  # groups of tests with a leading axis (one model trace per group)
+        if obj is not None:
+            pred = jax.vmap(_call_model, in_axes=(None, None, 0))(problem.model, obj, t)
+            statuses.append(pred.status)
+        for q, w in zip(problem.quantities, problem.weights):
+            meas = getattr(t, q)
+            mask = jnp.isfinite(meas)
+            ms = jnp.where(mask, meas, 0.0)
+            s = _scale(t, q)
+            pq = jnp.where(mask, getattr(pred, q), 0.0) if obj is not None else ms
+            # R^2 factor: sinkage in metres (a per-test scale would hide the between-test
+            # variation); DP/W and T/(W r) as scaled
+            f = s if q == "sinkage" else jnp.ones_like(s)
+            out[q].append(((w * (pq - ms) / s).ravel(), (ms / s).ravel(), mask.ravel(),
+                           f.ravel()))
+    return out, statuses
+
+
+def _residuals(problem, u, tests, base, with_failures=False):
+    out, statuses = _parts(problem, u, tests, base)
+    r = jnp.concatenate([p[0] for q in problem.quantities for p in out[q]])
+    if not with_failures:
+        return r
+    failures = sum(jnp.sum(st != 0) for st in statuses)
+    return r, failures
+
+
+def _value_and_jac(problem, u, tests, base):
+    """Residuals r(u), Jacobian dr/du (forward mode: p tangents) and model failure count."""
+    def f(v):
+        r, nf = _residuals(problem, v, tests, base, with_failures=True)
+        return r, (r, nf)
+    if problem.jacobian == "rev":
+        J, (r, nf) = jax.jacrev(f, has_aux=True)(u)
+    else:
+        J, (r, nf) = jax.jacfwd(f, has_aux=True)(u)
+    return r, J, nf
+
+
+def residual_function(tests, free, *, start, model=None, bounds=None, weights=None,
+                      quantities=None):
+    """``(r, to_u, to_x)``: the scaled residual vector r(u) of a fit as a plain function of the
+    unconstrained coordinates u, and the maps between u and the physical values (for
+    benchmarks and custom optimisers)."""
+    problem, tests, base, _ = _setup(tests, free, start, model, bounds, weights, quantities)
+    return (lambda u: _residuals(problem, u, tests, base)), problem.to_u, problem.to_x
+
+
+# ----------------------------------------------------------------------------- set-up
+def _as_obj(s):
+    if isinstance(s, str):
+        from .. import catalogue
+        return catalogue.soil(s)
+    return s
+
+
+def _as_tests(tests) -> tuple:
+    if isinstance(tests, MeasuredTest):
+        tests = (tests,)
+    tests = tuple(tests)
+    if not tests:
+        raise ValueError("fit: no tests given")
+    for t in tests:
+        if not isinstance(t, MeasuredTest):
+            raise ValueError(f"fit: expected MeasuredTest objects, got {type(t).__name__}")
+    return tests
+
+
+def _free_names(free) -> tuple:
+    if isinstance(free, str):
+        free = tuple(s.strip() for s in free.split(",") if s.strip())
+    free = tuple(free)
+    if not free:
+        raise ValueError("fit: no free parameters given")
+    if len(set(free)) != len(free):
+        raise ValueError(f"fit: repeated parameter in free = {free}")
+    return free
+
+
+def _quantities(tests, quantities) -> tuple:
+    """The fitted quantities: as given (checked), or every quantity measured somewhere."""
+    if quantities is None:
+        return tuple(q for q in QUANTITIES if any(
+            np.any(np.isfinite(np.asarray(getattr(t, q)))) for t in tests))
+    quantities = tuple(quantities)
+    for q in quantities:
+        if q not in QUANTITIES:
+            raise ValueError(f"fit: unknown quantity {q!r}; expected some of {QUANTITIES}")
+    return quantities
+
+
+def _weights(weights, quantities) -> tuple:
+    weights = dict(weights or {})
+    for q in weights:
+        if q not in QUANTITIES:
+            raise ValueError(f"fit: weights: unknown quantity {q!r}")
+    return tuple(float(weights.get(q, 1.0)) for q in quantities)
+
+
+def _setup(tests, free, start, model, bounds, weights, quantities, batched=False):
+    """``(problem, grouped tests, base, bounds)`` of a fit, every argument checked."""
+    tests = _as_tests(tests)
+    free = _free_names(free)
+    base = _as_obj(start)
+    for name in free:
+        _check_leaf(base, name)
+    bnds = tuple(bound_for(n, bounds) for n in free)
+    quantities = _quantities(tests, quantities)
+    w = _weights(weights, quantities)
+    model = steady_model() if model is None else model
+    jac = "fwd"
+    if isinstance(model, tuple):  # (model, "rev")
+        model, jac = model
+    problem = _Problem(names=free, bounds=bnds, model=model, quantities=quantities, weights=w,
+                       jacobian=jac)
+    return problem, _group(tests, 1 if batched else 0), base, bnds
+
+
+def _start_points(problem, base, starts, n_starts, key, spread):
+    """Starting points in u: the start itself, then ``starts`` (objects or catalogue names),
+    then random draws around the start (normal in u with std ``spread``)."""
+    def u_of(obj):
+        return problem.to_u(jnp.stack([jnp.asarray(get_leaf(obj, n), jnp.result_type(float))
+                                       for n in problem.names], -1))
+    us = [u_of(base)]
+    for s in starts or ():
+        us.append(jnp.broadcast_to(u_of(_as_obj(s)), us[0].shape))
+    u0 = jnp.stack(us, -2)  # (..., n_given, p)
+    if n_starts > len(us):
+        key = jax.random.PRNGKey(0) if key is None else key
+        extra = n_starts - len(us)
+        noise = spread * jax.random.normal(key, u0.shape[:-2] + (extra, u0.shape[-1]), u0.dtype)
+        u0 = jnp.concatenate([u0, u0[..., :1, :] + noise], -2)
+    return u0
