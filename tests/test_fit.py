@@ -467,7 +467,7 @@ def test_loss_gradient_matches_finite_differences():
 def test_second_fit_does_not_recompile():
     tests = make_tests(noise=0.01)
     fit_soil(tests, ("c", "phi", "K"), start=START, model=track_model)
-    init, run, fin = jfit._core._compiled(*before_key(tests))
+    init, run, fin = jfit.solvers._compiled(*before_key(tests))
     n_run = run._cache_size()
     fit_soil(make_tests(noise=0.01, seed=9), ("c", "phi", "K"), start=START.replace(c=3e3),
              model=track_model)
@@ -475,7 +475,7 @@ def test_second_fit_does_not_recompile():
 
 
 def before_key(tests):
-    problem, _, _, _ = jfit._core._setup(tests, ("c", "phi", "K"), START, track_model, None,
+    problem, _, _, _ = jfit.problem._setup(tests, ("c", "phi", "K"), START, track_model, None,
                                         None, None)
     return problem, "lm", 0.05, False
 

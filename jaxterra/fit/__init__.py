@@ -8,7 +8,8 @@ plain-language report of what the data cannot determine.
   documented in :mod:`jaxterra.fit._data`);
 * :func:`fit_soil` — one test or several jointly; :func:`fit_batch` — many independent curves
   in one vmapped call; both return a :class:`FitResult`;
-* :func:`upadhyaya_study` — the 29 traction tests of Upadhyaya & Wulfsohn (1993), Table 4;
+* the 29 traction tests of Upadhyaya & Wulfsohn (1993) are fitted in
+  :func:`jaxterra.seeds.upadhyaya.upadhyaya_study` (a layer above: the seed reproductions);
 * :mod:`jaxterra.fit.slip_sinkage` — whether data tell a slip-sinkage model from the plain one
   (:func:`~jaxterra.fit.slip_sinkage.compare_with_plain`).
 
@@ -33,11 +34,6 @@ from ._data import load_csv as load_csv
 from ._data import load_json as load_json
 from ._data import stack_tests as stack_tests
 from ._data import unstack_tests as unstack_tests
-from ._study import TIRE_18_4R38 as TIRE_18_4R38
-from ._study import UpadhyayaStudy as UpadhyayaStudy
-from ._study import m113_study as m113_study
-from ._study import upadhyaya_study as upadhyaya_study
-from ._study import upadhyaya_tests as upadhyaya_tests
 from ._transforms import DEFAULT_BOUNDS as DEFAULT_BOUNDS
 from ._transforms import Bound as Bound
 from .api import fit_batch as fit_batch
@@ -55,7 +51,18 @@ __all__ = [
     "MeasuredTest", "load_csv", "load_json", "stack_tests", "unstack_tests", "fit_soil",
     "fit_batch", "FitResult", "Prediction", "SteadyModel", "steady_model", "Bound",
     "DEFAULT_BOUNDS", "SOIL_PARAMETERS", "describe_status", "residual_function", "get_leaf",
-    "set_leaf", "upadhyaya_study", "upadhyaya_tests", "m113_study", "UpadhyayaStudy",
-    "TIRE_18_4R38",
+    "set_leaf",
     "CONVERGED", "ITERATION_LIMIT", "NOT_CONVERGED", "DIVERGED", "INTERRUPTED",
 ]
+
+# the seed studies that lived here moved up to jaxterra.seeds; the old names still resolve
+_MOVED = {"upadhyaya_study": "upadhyaya", "upadhyaya_tests": "upadhyaya",
+          "UpadhyayaStudy": "upadhyaya", "TIRE_18_4R38": "upadhyaya", "m113_study": "chang_baker"}
+
+
+def __getattr__(name):
+    if name in _MOVED:
+        import importlib
+
+        return getattr(importlib.import_module(f"jaxterra.seeds.{_MOVED[name]}"), name)
+    raise AttributeError(f"module 'jaxterra.fit' has no attribute {name!r}")
