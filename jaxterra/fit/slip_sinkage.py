@@ -19,7 +19,11 @@ from typing import Any
 import jax.numpy as jnp
 import numpy as np
 
-from ..slip_sinkage import DingSlipSinkage, SlipSinkageCoefficient, track_slip_sinkage_steady_state
+from ..contact.slip_sinkage import (
+    DingSlipSinkage,
+    SlipSinkageCoefficient,
+    track_slip_sinkage_steady_state,
+)
 from ..soil import Soil
 from .api import fit_soil
 from .problem import Prediction, get_leaf, set_leaf

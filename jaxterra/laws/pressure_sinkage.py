@@ -26,8 +26,8 @@ import dataclasses
 
 import jax.numpy as jnp
 
-from .._math import pos_pow, safe_div, safe_pow
 from .._checks import check_range
+from .._math import pos_pow, safe_div, safe_pow
 from .base import PressureSinkageLaw, law
 
 __all__ = ["bekker", "bekker_modulus", "bekker_sinkage", "reece", "sela_ehrlich", "unloading",
@@ -246,10 +246,17 @@ class Ding(PressureSinkageLaw):
         n, scale = self._parts(width, soil, slip)
         return bekker_sinkage(pressure, width, soil.k_c * scale, soil.k_phi * scale, n)
 
+    def work(self, soil, width, sinkage, slip=0.0):
+        """k(i) z^(n(i)+1) / (n(i)+1) [N/m]."""
+        n, scale = self._parts(width, soil, slip)
+        k = bekker_modulus(width, soil.k_c, soil.k_phi) * scale
+        return k * pos_pow(sinkage, n + 1.0) / (n + 1.0)
+
 
 @law
 class SlipSinkageRatio(PressureSinkageLaw):
-    """Bekker's law under a slip-sinkage coefficient K_s(i) = 1 + a |i|: p = k (z / K_s)^n.
+    """A law under a slip-sinkage coefficient K_s(i) = 1 + a |i|: p(z) = base(z / K_s); for
+    Bekker's law (the default base) p = k (z / K_s)^n.
 
     K_s is the ratio of the sinkage at slip i to the static sinkage at the same pressure (the
     quantity Lyasko 2010 analyses), taken linear in the slip magnitude and realised, as Reece
@@ -259,17 +266,18 @@ class SlipSinkageRatio(PressureSinkageLaw):
     Parameters
     ----------
     a : slip-sinkage coefficient [-], > -1
+    base : the law whose sinkage is stretched (default :class:`Bekker`; e.g. :class:`Ding`)
     """
 
     a: object = 0.0
+    base: object = Bekker()
 
     def __post_init__(self) -> None:
         check_range("SlipSinkageRatio", "a", self.a, lo=-1.0, lo_open=True, unit="[-]")
 
     def valid(self, soil, width=None):
         """a > -1 and k_c/b + k_phi > 0 (given a width b)."""
-        ok = self.a > -1.0
-        return ok if width is None else ok & (bekker_modulus(width, soil.k_c, soil.k_phi) > 0)
+        return (self.a > -1.0) & self.base.valid(soil, width)
 
     def ratio(self, slip):
         """K_s(i) = 1 + a |i| [-] (kept > 0)."""
@@ -278,9 +286,13 @@ class SlipSinkageRatio(PressureSinkageLaw):
 
     def __call__(self, soil, width, sinkage, slip=0.0):
         """p [Pa] at sinkage z [m], width b [m] and slip i [-]."""
-        scale = jnp.exp(-soil.n * jnp.log(self.ratio(slip)))
-        return bekker(sinkage, width, soil.k_c * scale, soil.k_phi * scale, soil.n)
+        return self.base(soil, width, sinkage / self.ratio(slip), slip)
 
-    def sinkage(self, soil, width, pressure, slip=0.0, **_):
-        """z = K_s (p / k)^(1/n) [m]."""
-        return self.ratio(slip) * bekker_sinkage(pressure, width, soil.k_c, soil.k_phi, soil.n)
+    def sinkage(self, soil, width, pressure, slip=0.0, **kwargs):
+        """z = K_s z_base(p) [m]."""
+        return self.ratio(slip) * self.base.sinkage(soil, width, pressure, slip, **kwargs)
+
+    def work(self, soil, width, sinkage, slip=0.0):
+        """K_s W_base(z / K_s) [N/m] (the base law's work, stretched)."""
+        ks = self.ratio(slip)
+        return ks * self.base.work(soil, width, sinkage / ks, slip)

@@ -8,8 +8,8 @@ import jax.numpy as jnp
 import numpy as np
 
 from .. import catalogue
+from ..contact.slip_sinkage import DingSlipSinkage, SlipSinkageCoefficient
 from ..gear import RigidWheel
-from ..slip_sinkage import DingSlipSinkage, SlipSinkageCoefficient
 from ..soil import check_range
 from ..steady import performance_curve
 
@@ -67,8 +67,12 @@ def slip_sinkage_curves(
     ax_dp, ax_z = fig.subplots(1, 2)
     pct = 100 * np.asarray(slips)
     styles = ("-", "--", ":", "-.")
+    from ._units import failed_note
+
     for label, op, color in curves:
         ok = np.asarray(op.status) == 0
+        note = failed_note(op.status)
+        label = f"{label} ({note})" if note else label
         dp = np.where(ok, np.asarray(op.drawbar_pull) / loads[:, None], np.nan)
         z = np.where(ok, 1e3 * np.asarray(op.sinkage), np.nan)
         for j, load in enumerate(loads):

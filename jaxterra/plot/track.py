@@ -12,12 +12,12 @@ def m113_drawbar_pull(rows=None, fig=None):
     three panels).
 
     Lines: eqs. (1)-(4) of Chang & Baker (1973) with Table 1's values and the per-curve fitted K
-    (:func:`jaxterra.cases.m113_comparison`, :func:`jaxterra.cases.m113_curve`); markers: the
+    (:func:`jaxterra.seeds.chang_baker.m113_comparison`, :func:`jaxterra.seeds.chang_baker.m113_curve`); markers: the
     authors' predicted tables.
 
     Parameters
     ----------
-    rows : output of :func:`jaxterra.cases.m113_comparison` (computed when None)
+    rows : output of :func:`jaxterra.seeds.chang_baker.m113_comparison` (computed when None)
     fig : an existing :class:`matplotlib.figure.Figure` to draw into (new one when None)
 
     Returns
@@ -26,7 +26,7 @@ def m113_drawbar_pull(rows=None, fig=None):
     """
     from matplotlib.figure import Figure
 
-    from ..cases import CONDITIONS, m113_comparison, m113_curve
+    from ..seeds.chang_baker import CONDITIONS, m113_comparison, m113_curve
 
     rows = m113_comparison() if rows is None else rows
     fig = Figure(figsize=(12, 4), layout="constrained") if fig is None else fig
