@@ -26,6 +26,12 @@ code name                  meaning                                set by
 5    ``INTERRUPTED``       stopped by the user (Ctrl-C) before    a fit (the best point of the
                            converging                             last completed chunk is
                                                                   returned)
+6    ``BURIED``            the load cannot be carried with the    ``steady_state`` (rim sunk to
+                           gear sunk less than its radius (a      its radius), tracks (sinkage
+                           wheel) or half its length (a track)    beyond half the length)
+7    ``PRECISION_LIMIT``   the solve bracketed the root to the    ``steady_state`` (typically
+                           working precision without meeting its  float32 at extreme loads: rerun
+                           tolerance                              in float64)
 ==== ===================== ====================================== =================================
 
 A fit's iteration limit is the same condition as a solver's: ``ITERATION_LIMIT`` is another name
@@ -38,7 +44,8 @@ from __future__ import annotations
 import numpy as np
 
 __all__ = ["CONVERGED", "OUT_OF_CONTACT", "NOT_CONVERGED", "INVALID", "ITERATION_LIMIT",
-           "DIVERGED", "INTERRUPTED", "describe", "count"]
+           "DIVERGED", "INTERRUPTED", "BURIED", "PRECISION_LIMIT", "describe", "count",
+           "error_if"]
 
 #: the computation converged and the result is valid
 CONVERGED = 0
@@ -54,6 +61,10 @@ ITERATION_LIMIT = NOT_CONVERGED
 DIVERGED = 4
 #: a fit was stopped by KeyboardInterrupt before it converged
 INTERRUPTED = 5
+#: the gear sinks to its limit (a wheel to its radius) without carrying the load
+BURIED = 6
+#: the root was bracketed to the working precision but the tolerance was not met
+PRECISION_LIMIT = 7
 
 _NAMES = {
     CONVERGED: "converged",
@@ -62,6 +73,8 @@ _NAMES = {
     INVALID: "invalid input",
     DIVERGED: "diverged",
     INTERRUPTED: "interrupted",
+    BURIED: "buried",
+    PRECISION_LIMIT: "precision limit",
 }
 
 
@@ -77,3 +90,38 @@ def count(codes) -> dict[str, int]:
     """How many results carry each status: ``{"converged": 97, "not converged": 3, ...}``."""
     arr = np.asarray(codes).ravel()
     return {name: int(np.sum(arr == k)) for k, name in _NAMES.items() if np.any(arr == k)}
+
+
+class StatusError(RuntimeError):
+    """Raised by :func:`error_if` for results whose status is not allowed."""
+
+
+def _message(codes, allow):
+    arr = np.asarray(codes)
+    bad = ~np.isin(arr, np.asarray(allow))
+    found = {name: n for name, n in count(arr[bad]).items()}
+    return f"{int(bad.sum())} of {arr.size} results failed: {found}"
+
+
+def _host_check(codes, allow):
+    if not np.all(np.isin(np.asarray(codes), np.asarray(allow))):
+        raise StatusError(_message(codes, allow))
+
+
+def error_if(status, allow=(CONVERGED, OUT_OF_CONTACT)):
+    """Opt-in error for users who want one: raise :class:`StatusError` where a status is not in
+    ``allow`` (as equinox's ``error_if``).
+
+    Outside ``jit`` it raises at once. Inside ``jit`` it goes through a host callback
+    (``jax.debug.callback``), so the compiled function fails with the message when it runs; it
+    costs a device-to-host copy of the status array, so keep it off hot paths. Returns
+    ``status`` unchanged.
+    """
+    import jax
+
+    allow = tuple(int(a) for a in allow)
+    if isinstance(status, jax.core.Tracer):
+        jax.debug.callback(lambda c: _host_check(c, allow), status, ordered=True)
+        return status
+    _host_check(status, allow)
+    return status

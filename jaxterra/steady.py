@@ -52,12 +52,13 @@ from . import status as _status
 from ._checks import check_range
 from ._math import safe_div, safe_pow
 from .contact import ContactModel, default_model
-from .contact.base import check_inputs, inputs_valid
+from .contact.base import check_inputs, inputs_valid, tractive_efficiency
 from .contact.wong_reece import rut_floor
 from .operating_point import OperatingPoint
 from .quadrature import DEFAULT_PATCH_RULE, Rule
 
-__all__ = ["steady_state", "performance_curve", "DEFAULT_NEWTON_STEPS", "bekker_wheel_sinkage"]
+__all__ = ["steady_state", "performance_curve", "DEFAULT_NEWTON_STEPS", "bekker_wheel_sinkage",
+           "tractive_efficiency"]
 
 #: Newton steps of the sinkage solve (each one force evaluation with its z-derivative).
 DEFAULT_NEWTON_STEPS = 8
@@ -187,20 +188,21 @@ def _iterate(soil, gear, load, slip, previous_sinkage, distribution, rule, steps
 
     carry = (u0, jnp.zeros_like(u0), u0, slope0, lo0, hi0)
     carry = jax.lax.fori_loop(0, steps, body, carry)
-    return floor + jnp.exp(carry[2])
+    return floor + jnp.exp(carry[2]), carry[5] - carry[4]
 
 
 @functools.partial(jax.custom_jvp, nondiff_argnums=(6, 7, 8, 9))
 def _sinkage(soil, gear, load, slip, previous_sinkage, dynamic, static, rule, steps, method):
-    """Equilibrium sinkage z* with W(z*) = load; derivatives by the implicit function theorem
-    (also with respect to the model's array-valued parameters, ``dynamic``)."""
+    """Equilibrium sinkage z* with W(z*) = load, and the final width of the bracket on
+    u = log(z0 - z_f); derivatives of z* by the implicit function theorem (also with respect to
+    the model's array-valued parameters, ``dynamic``)."""
     return _iterate(soil, gear, load, slip, previous_sinkage, _combine(dynamic, static), rule,
                     steps, method)
 
 
 @_sinkage.defjvp
 def _sinkage_jvp(static, rule, steps, method, primals, tangents):
-    z = _sinkage(*primals, static, rule, steps, method)
+    z, width = _sinkage(*primals, static, rule, steps, method)
 
     def residual(z_, soil_, gear_, load_, slip_, prev_, dyn_):
         model = _combine(dyn_, static)
@@ -210,30 +212,46 @@ def _sinkage_jvp(static, rule, steps, method, primals, tangents):
     _, r_dot = jax.jvp(lambda *a: residual(z, *a), primals, tangents)
     ok = w_z > 0
     z_dot = jnp.where(ok, -r_dot / jnp.where(ok, w_z, 1.0), 0.0)
-    return z, z_dot
+    return (z, width), (z_dot, jnp.zeros_like(width))
+
+
+def _status_code(valid, in_contact, finite, converged, buried, bracket_width, dtype):
+    """The status of each point (:mod:`jaxterra.status`), most specific reason first."""
+    precise = bracket_width <= 64.0 * jnp.finfo(dtype).eps  # root bracketed to the precision
+    code = jnp.where(buried, _status.BURIED,
+                     jnp.where(precise, _status.PRECISION_LIMIT, _status.NOT_CONVERGED))
+    code = jnp.where(converged & finite, _status.CONVERGED, code)
+    code = jnp.where(in_contact, code, _status.OUT_OF_CONTACT)
+    return jnp.where(valid, code, _status.INVALID)
 
 
 def _solve(soil, gear, load, slip, previous_sinkage, rtol, dynamic, static, rule, newton_steps,
-           method="secant"):
+           method="secant", slope=None):
     """The traced steady-state computation (no validation)."""
     distribution = _combine(dynamic, static)
-    shape = _leaves_shape(soil, gear, load, slip, previous_sinkage)
+    shape = _leaves_shape(soil, gear, load, slip, previous_sinkage, slope)
     dtype = jnp.result_type(*jax.tree_util.tree_leaves((soil, gear, load, slip)), float)
     load = jnp.asarray(load, dtype)
     slip = jnp.asarray(slip, dtype)
-    valid = (_all_finite(soil, gear, load, slip, previous_sinkage, dynamic)
+    valid = (_all_finite(soil, gear, load, slip, previous_sinkage, dynamic, slope)
              & (slip >= -1) & (slip <= 1) & inputs_valid(soil, gear, distribution))
-    in_contact = load > 0
-    load_s = jnp.where(valid & in_contact, load, 1.0)
+    normal = load
+    if slope is not None:  # the soil carries W cos(alpha); W sin(alpha) is the grade resistance
+        valid = valid & (jnp.abs(slope) < 0.5 * jnp.pi)
+        normal = load * jnp.cos(slope)
+    in_contact = normal > 0
+    load_s = jnp.where(valid & in_contact, normal, 1.0)
     slip_s = jnp.where(valid, slip, 0.0)
 
-    z = _sinkage(soil, gear, load_s, slip_s, previous_sinkage, dynamic, static, rule,
-                 newton_steps, method)
+    z, width = _sinkage(soil, gear, load_s, slip_s, previous_sinkage, dynamic, static, rule,
+                        newton_steps, method)
     forces = distribution.forces(soil, gear, z, slip_s, rule,
                                  **({} if previous_sinkage is None
                                     else {"previous_sinkage": previous_sinkage}))
     resid = jax.lax.stop_gradient(forces.vertical_force - load_s)
     converged = jnp.abs(resid) <= rtol * load_s
+    floor = 0.0 if previous_sinkage is None else rut_floor(soil, gear, previous_sinkage)
+    buried = (resid < 0) & (z - floor >= 0.98 * gear.radius)
     if isinstance(distribution, ContactModel):
         sinkage = distribution.rut_depth(soil, gear, z, slip_s)
     else:
@@ -241,20 +259,17 @@ def _solve(soil, gear, load, slip, previous_sinkage, rtol, dynamic, static, rule
         sinkage = rut(soil, gear, z) if rut is not None else z
 
     dp, torque, thrust = forces.drawbar_pull, forces.torque, forces.thrust
-    t_pos = torque > 0
-    te = jnp.where(t_pos, dp * (1.0 - slip_s) * gear.radius / jnp.where(t_pos, torque, 1.0), 0.0)
-
+    net = dp if slope is None else dp - load * jnp.sin(slope)
     fields = dict(
         sinkage=sinkage, entry_angle=forces.entry_angle, exit_angle=forces.exit_angle,
-        vertical_force=forces.vertical_force, drawbar_pull=dp, torque=torque, thrust=thrust,
-        motion_resistance=thrust - dp, tractive_efficiency=te,
+        vertical_force=forces.vertical_force, drawbar_pull=net, torque=torque, thrust=thrust,
+        motion_resistance=thrust - dp,
+        tractive_efficiency=tractive_efficiency(net, torque, slip_s, gear.radius),
     )
     finite = jnp.ones(shape, bool)
     for v in fields.values():
         finite = finite & jnp.isfinite(v)
-    code = jnp.where(converged & finite, _status.CONVERGED, _status.NOT_CONVERGED)
-    code = jnp.where(in_contact, code, _status.OUT_OF_CONTACT)
-    code = jnp.where(valid, code, _status.INVALID)
+    code = _status_code(valid, in_contact, finite, converged, buried, width, dtype)
     keep = valid & in_contact & finite
     out = {k: jnp.broadcast_to(jnp.where(keep, v, 0.0), shape).astype(dtype)
            for k, v in fields.items()}
@@ -270,18 +285,18 @@ _STATIC = ("static", "rule", "newton_steps", "method")
 
 
 @functools.partial(jax.jit, static_argnames=_STATIC)
-def _steady_jit(soil, gear, load, slip, previous_sinkage, rtol, dynamic, *, static, rule,
+def _steady_jit(soil, gear, load, slip, previous_sinkage, rtol, dynamic, slope, *, static, rule,
                 newton_steps, method):
     return _solve(soil, gear, load, slip, previous_sinkage, rtol, dynamic, static, rule,
-                  newton_steps, method)
+                  newton_steps, method, slope)
 
 
 @functools.partial(jax.jit, static_argnames=_STATIC)
-def _curve_jit(soil, gear, load, slips, previous_sinkage, rtol, dynamic, *, static, rule,
+def _curve_jit(soil, gear, load, slips, previous_sinkage, rtol, dynamic, slope, *, static, rule,
                newton_steps, method):
     def one(s):
         return _solve(soil, gear, load, s, previous_sinkage, rtol, dynamic, static, rule,
-                      newton_steps, method)
+                      newton_steps, method, slope)
     return jax.vmap(one, out_axes=-1)(jnp.asarray(slips))
 
 
@@ -308,17 +323,22 @@ def _method(method):
     return method
 
 
-def _validate(load, slip, previous_sinkage):
+def _validate(load, slip, previous_sinkage, slope=None, newton_steps=1):
     check_range("steady_state", "load", load, lo=0.0, lo_open=True, unit="[N]")
     check_range("steady_state", "slip", slip, lo=-1.0, hi=1.0, unit="[-]")
     if previous_sinkage is not None:
         check_range("steady_state", "previous_sinkage", previous_sinkage, lo=0.0, unit="[m]")
+    if slope is not None:
+        check_range("steady_state", "slope", slope, lo=-0.5 * np.pi, hi=0.5 * np.pi,
+                    lo_open=True, hi_open=True, unit="[rad]")
+    if not isinstance(newton_steps, int) or isinstance(newton_steps, bool) or newton_steps < 1:
+        raise ValueError(f"steady_state newton_steps = {newton_steps!r} must be an int >= 1")
 
 
 def steady_state(soil, gear, load, slip, *, distribution=None,
                  rule: Rule = DEFAULT_PATCH_RULE, newton_steps: int = DEFAULT_NEWTON_STEPS,
                  method: str = "secant", previous_sinkage=None,
-                 rtol=DEFAULT_RTOL) -> OperatingPoint:
+                 rtol=DEFAULT_RTOL, slope=None) -> OperatingPoint:
     """Steady-state operating point of a wheel, tire or track at a given load and slip.
 
     Parameters
@@ -342,12 +362,17 @@ def steady_state(soil, gear, load, slip, *, distribution=None,
     previous_sinkage : optional maximum sinkage z_u [m] of a previous pass in the same rut
         (multi-pass; needs a distribution that accepts ``previous_sinkage``)
     rtol : relative residual |W - load| / load accepted as converged [-]
+    slope : alpha [rad], |alpha| < pi/2, uphill positive (``None``: level ground). The soil
+        carries the normal load W cos(alpha); the returned ``drawbar_pull`` is what is left
+        after the grade resistance W sin(alpha), ``vertical_force`` the soil's normal reaction
 
     Returns
     -------
     :class:`jaxterra.OperatingPoint` of the broadcast shape of the inputs; ``sinkage`` is the
     rut depth below the original surface (for a tire, that of its flat zone when it deflects),
-    ``tractive_efficiency`` = DP (1 - i) r / T (0 where T <= 0).
+    ``tractive_efficiency`` = DP (1 - i) r / T in [0, 1] where DP > 0 and T > 0, else 0
+    (:func:`tractive_efficiency`); ``status`` says why a point failed (:mod:`jaxterra.status`:
+    INVALID, OUT_OF_CONTACT, BURIED, PRECISION_LIMIT, NOT_CONVERGED).
 
     Raises
     ------
@@ -356,19 +381,19 @@ def steady_state(soil, gear, load, slip, *, distribution=None,
     """
     model = _model(gear, distribution)
     if getattr(model, "closed_form", False):
-        return model.steady_state(soil, gear, load, slip)
-    _validate(load, slip, previous_sinkage)
+        return model.steady_state(soil, gear, load, slip, slope=slope)
+    _validate(load, slip, previous_sinkage, slope, newton_steps)
     check_inputs("steady_state", soil, gear)
     dynamic, static = _partition(model)
     return _steady_jit(_floats(soil), _floats(gear), _floats(load), _floats(slip),
-                       _floats(previous_sinkage), rtol, dynamic, static=static, rule=rule,
-                       newton_steps=newton_steps, method=_method(method))
+                       _floats(previous_sinkage), rtol, dynamic, _floats(slope), static=static,
+                       rule=rule, newton_steps=newton_steps, method=_method(method))
 
 
 def performance_curve(soil, gear, load, slips, *, distribution=None,
                       rule: Rule = DEFAULT_PATCH_RULE, newton_steps: int = DEFAULT_NEWTON_STEPS,
                       method: str = "secant", previous_sinkage=None,
-                      rtol=DEFAULT_RTOL) -> OperatingPoint:
+                      rtol=DEFAULT_RTOL, slope=None) -> OperatingPoint:
     """Operating points against slip: :func:`steady_state` vmapped over a trailing slip axis.
 
     Parameters are those of :func:`steady_state`, with ``slips`` a 1-D array of slips [-]; every
@@ -381,10 +406,11 @@ def performance_curve(soil, gear, load, slips, *, distribution=None,
                          f"{jnp.shape(slips)}")
     model = _model(gear, distribution)
     if getattr(model, "closed_form", False):
-        return jax.vmap(lambda s: model.steady_state(soil, gear, load, s), out_axes=-1)(slips)
-    _validate(load, slips, previous_sinkage)
+        return jax.vmap(lambda s: model.steady_state(soil, gear, load, s, slope=slope),
+                        out_axes=-1)(slips)
+    _validate(load, slips, previous_sinkage, slope, newton_steps)
     check_inputs("performance_curve", soil, gear)
     dynamic, static = _partition(model)
     return _curve_jit(_floats(soil), _floats(gear), _floats(load), slips,
-                      _floats(previous_sinkage), rtol, dynamic, static=static, rule=rule,
-                      newton_steps=newton_steps, method=_method(method))
+                      _floats(previous_sinkage), rtol, dynamic, _floats(slope), static=static,
+                      rule=rule, newton_steps=newton_steps, method=_method(method))

@@ -203,20 +203,22 @@ def test_vmap_over_1e5_mixed_soils_no_nan():
     assert np.all(np.asarray(op.drawbar_pull)[:400] == 0)
     rest = code[400:]
     counts = status.count(rest)
-    assert counts["converged"] > 0.5 * rest.size and counts.get("not converged", 0) > 0
+    assert counts["converged"] > 0.5 * rest.size and counts.get("buried", 0) > 0
     # converged points carry the load to the tolerance
     conv = code == status.CONVERGED
     w = np.asarray(op.vertical_force)[conv]
     assert np.max(np.abs(w / np.asarray(cols["load"])[conv] - 1)) < 2e-4
-    # on ordinary inputs (load 100 N - 100 kN, slip -0.5 to 0.9) the unconverged points are
-    # buried wheels (rim in to its radius); elsewhere (braking at high cohesion, loads of a few
-    # newtons) W(z) may have no root or several and the status says so
+    # on ordinary inputs (load 100 N - 100 kN, slip -0.5 to 0.9) most unconverged points are
+    # buried wheels, and say so: BURIED, rim in to its radius; elsewhere (braking at high
+    # cohesion, loads of a few newtons) W(z) may have no root or several: NOT_CONVERGED
     load, slip = np.asarray(cols["load"]), np.asarray(cols["slip"])
     ordinary = (load > 100) & (load < 1e5) & (slip > -0.5) & (slip < 0.9)
     ordinary[:400] = False
-    nc = ordinary & (code == status.NOT_CONVERGED)
+    failed = ordinary & (code != status.CONVERGED)
+    buried = code == status.BURIED
     assert np.mean(code[ordinary] == status.CONVERGED) > 0.4
-    assert np.mean(np.asarray(op.sinkage)[nc] > 0.3) > 0.95
+    assert np.mean(buried[failed]) > 0.8
+    assert np.all(np.asarray(op.sinkage)[buried] >= 0.98 * 0.35 * (1 - 1e-6))
 
 
 def test_bad_concrete_input_raises():
@@ -270,10 +272,12 @@ def test_tractive_efficiency():
     op = performance_curve(soil, RigidWheel(0.4, 0.3), 3000.0, SLIPS)
     dp, t, te = (np.asarray(a) for a in (op.drawbar_pull, op.torque, op.tractive_efficiency))
     s = np.asarray(SLIPS)
-    expect = np.where(t > 0, dp * (1 - s) * 0.4 / np.where(t > 0, t, 1), 0.0)
+    ok = (t > 0) & (dp > 0)
+    expect = np.where(ok, dp * (1 - s) * 0.4 / np.where(ok, t, 1), 0.0)
     np.testing.assert_allclose(te, expect, rtol=1e-12, atol=0)
     assert t[0] < 0 and te[0] == 0.0  # braked wheel: no efficiency, not NaN
-    assert np.all(te < 1) and te[-1] > 0
+    assert t[1] > 0 and dp[1] < 0 and te[1] == 0.0  # no pull delivered: 0, never negative
+    assert np.all((te >= 0) & (te <= 1)) and te[-1] > 0
     np.testing.assert_allclose(np.asarray(op.motion_resistance),
                                np.asarray(op.thrust) - dp, rtol=1e-12)
 

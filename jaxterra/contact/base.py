@@ -21,7 +21,7 @@ import numpy as np
 
 from .._checks import is_concrete
 
-__all__ = ["ContactModel", "inputs_valid", "check_inputs"]
+__all__ = ["ContactModel", "inputs_valid", "check_inputs", "tractive_efficiency"]
 
 
 class ContactModel:
@@ -80,3 +80,11 @@ def check_inputs(owner: str, soil, gear) -> None:
                          f"positive at the gear width b = {gear.width!r} m (k_c/b + k_phi = "
                          f"{k.ravel()[~ok.ravel()][0] if k.ndim else float(k):.6g} N/m^(n+2); "
                          "it must be > 0)")
+
+
+def tractive_efficiency(drawbar_pull, torque, slip, radius):
+    """DP (1 - i) r / T [-] where the gear delivers pull (DP > 0) for a driving torque (T > 0),
+    clipped to [0, 1]; 0 elsewhere (braking, or a gear that cannot overcome its resistance)."""
+    ok = (torque > 0) & (drawbar_pull > 0)
+    te = drawbar_pull * (1.0 - slip) * radius / jnp.where(ok, torque, 1.0)
+    return jnp.where(ok, jnp.clip(te, 0.0, 1.0), 0.0)

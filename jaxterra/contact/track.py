@@ -55,7 +55,7 @@ from ..gear import Track
 from ..laws.shear import track_factor as slip_factor
 from ..operating_point import OperatingPoint
 from ..soil import Soil
-from .base import ContactModel, check_inputs, inputs_valid
+from .base import ContactModel, check_inputs, inputs_valid, tractive_efficiency
 
 __all__ = [
     "Track",
@@ -147,7 +147,7 @@ def drawbar_pull(soil: Soil, track: Track, load, slip):
     return h - (rc + rb)
 
 
-def track_steady_state(soil: Soil, track: Track, load, slip) -> OperatingPoint:
+def track_steady_state(soil: Soil, track: Track, load, slip, slope=None) -> OperatingPoint:
     """Steady-state operating point of a track on level soil (Chang & Baker 1973, eqs. 1-4).
 
     The track sinks uniformly to z of eq. (4), so the vertical equilibrium is closed-form
@@ -160,14 +160,16 @@ def track_steady_state(soil: Soil, track: Track, load, slip) -> OperatingPoint:
     track : :class:`Track`
     load : W, vertical load on the track [N], > 0
     slip : i [-], in [-1, 1]
+    slope : alpha [rad], |alpha| < pi/2, uphill positive (``None``: level). The soil carries
+        W cos(alpha) and the drawbar pull is net of the grade resistance W sin(alpha).
 
     Returns
     -------
     :class:`jaxterra.OperatingPoint` with entry and exit angle 0, torque = H * sprocket radius,
-    motion resistance Rc + Rb, tractive efficiency DP (1 - i)/H (0 where H <= 0; negative
-    where the track cannot overcome its own resistance, DP < 0), and status CONVERGED, or
-    INVALID (values replaced by the finite placeholder 0) where the load is not positive, the
-    slip outside [-1, 1] or a result not finite.
+    motion resistance Rc + Rb, tractive efficiency DP (1 - i)/H in [0, 1] where DP > 0 (else
+    0), and status CONVERGED; BURIED where the sinkage exceeds half the track length (the
+    uniform-sinkage theory no longer describes a track there); INVALID (values replaced by the
+    finite placeholder 0) where an input is outside its domain or a result not finite.
     """
     check_range("track_steady_state", "load", load, lo=0.0, lo_open=True, unit="[N]")
     check_range("track_steady_state", "slip", slip, lo=-1.0, hi=1.0, unit="[-]")
@@ -175,17 +177,21 @@ def track_steady_state(soil: Soil, track: Track, load, slip) -> OperatingPoint:
     load = jnp.asarray(load)
     slip = jnp.asarray(slip)
     valid_in = (load > 0) & (jnp.abs(slip) <= 1.0) & inputs_valid(soil, track)
-    w = jnp.where(valid_in, load, 1.0)
+    normal, grade = load, 0.0
+    if slope is not None:
+        check_range("track_steady_state", "slope", slope, lo=-0.5 * jnp.pi, hi=0.5 * jnp.pi,
+                    lo_open=True, hi_open=True, unit="[rad]")
+        valid_in = valid_in & (jnp.abs(slope) < 0.5 * jnp.pi) & jnp.isfinite(slope)
+        normal, grade = load * jnp.cos(slope), load * jnp.sin(slope)
+    w = jnp.where(valid_in, normal, 1.0)
     s = jnp.where(valid_in, slip, 0.0)
 
     h = thrust(soil, track, w, s)
     z = sinkage(soil, track, w, s)
     rc = compaction_resistance(soil, track, w, s)
     rb = bulldozing_resistance(soil, track, z) if track.bulldozing else jnp.zeros_like(rc)
-    dp = h - (rc + rb)
-    pos = h > 0
-    hs = jnp.where(pos, h, 1.0)
-    te = jnp.where(pos, dp * (1.0 - s) / hs, 0.0)
+    dp = h - (rc + rb) - grade
+    te = tractive_efficiency(dp, h, s, 1.0)
     torque = h * track.sprocket_radius
 
     shape = jnp.broadcast_shapes(jnp.shape(h), jnp.shape(dp), jnp.shape(z), jnp.shape(te))
@@ -193,7 +199,8 @@ def track_steady_state(soil: Soil, track: Track, load, slip) -> OperatingPoint:
     finite = jnp.all(jnp.stack([jnp.isfinite(v) for v in fields]), axis=0)
     ok = jnp.broadcast_to(valid_in, shape) & finite
     z, w_out, dp, torque, h, mr, te = [jnp.where(ok, v, 0.0) for v in fields]
-    code = jnp.where(ok, _status.CONVERGED, _status.INVALID).astype(jnp.int32)
+    code = jnp.where(z > 0.5 * track.length, _status.BURIED, _status.CONVERGED)
+    code = jnp.where(ok, code, _status.INVALID).astype(jnp.int32)
     zero = jnp.zeros(shape, dtype=z.dtype)
     return OperatingPoint(
         sinkage=z,
@@ -222,9 +229,9 @@ class TrackModel(ContactModel):
 
     closed_form = True
 
-    def steady_state(self, soil, gear, load, slip, **options):
+    def steady_state(self, soil, gear, load, slip, slope=None, **options):
         """:func:`track_steady_state` (``options`` of the wheel solve are ignored)."""
-        return track_steady_state(soil, gear, load, slip)
+        return track_steady_state(soil, gear, load, slip, slope)
 
     def forces(self, soil, gear, sinkage, slip, rule=None, *, previous_sinkage=None):
         """Not defined: a track's sinkage follows from its load (use :meth:`steady_state`)."""

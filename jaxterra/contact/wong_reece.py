@@ -170,10 +170,10 @@ def _sigma_front(p: _Patch, vers_theta):
     return sigma
 
 
-def _stresses(p: _Patch, theta, rear, vers_theta, xms_theta):
-    """sigma, tau at nodes theta (with 1 - cos theta and theta - sin theta, see
-    :func:`jaxterra.contact.geometry.vers_xms`); ``rear`` is a bool array or a Python bool
-    (static piece)."""
+def _normal_and_displacement(p: _Patch, theta, rear, vers_theta, xms_theta):
+    """sigma and the shear displacement j (along the rim) at nodes theta (with 1 - cos theta
+    and theta - sin theta, see :func:`jaxterra.contact.geometry.vers_xms`); ``rear`` is a bool
+    array or a Python bool (static piece)."""
     theta1 = _e(p.theta1)
     if rear is False:
         vers_eq = vers_theta
@@ -193,6 +193,12 @@ def _stresses(p: _Patch, theta, rear, vers_theta, xms_theta):
         lo = jnp.clip(theta, _e(p.flat_back), _e(p.flat_front))
         front = _e(p.flat_front)
         j = j - _e(p.radius) * (vers_xms(front)[1] - vers_xms(lo)[1])
+    return sigma, j
+
+
+def _stresses(p: _Patch, theta, rear, vers_theta, xms_theta):
+    """sigma, tau at nodes theta (arguments of :func:`_normal_and_displacement`)."""
+    sigma, j = _normal_and_displacement(p, theta, rear, vers_theta, xms_theta)
     tau = p.soil.shear(p.soil, sigma, j)  # Janosi-Hanamoto by default, odd in j
     return sigma, tau
 
@@ -268,19 +274,26 @@ def _nodes(p: _Patch, rule: Rule, split_reversal: bool = True):
     return jnp.concatenate(xs, axis=0), jnp.concatenate(ws, axis=0), tuple(mask)
 
 
-def _integrate(p: _Patch, rule: Rule, need_all: bool = True, split_reversal: bool = True):
-    """r b ∫ ... over the patch: returns (W, DP, T, thrust)."""
+def _on_nodes(p: _Patch, rule: Rule, split_reversal: bool, fn=None):
+    """Nodes x, weights w, cos x, sin x, 1 - cos x and fn(p, x, rear, 1 - cos x, x - sin x)
+    (a tuple of per-node arrays; default :func:`_stresses`) on the patch's quadrature nodes."""
+    fn = _stresses if fn is None else fn
     x, w, rear = _nodes(p, rule, split_reversal)
     vx, mx = vers_xms(x)
     cx, sx = 1.0 - vx, x - mx
     if isinstance(rear, tuple):  # static mask: the equivalent angle only on rear nodes
         n_rear = sum(rear)
-        sig_r, tau_r = _stresses(p, x[:n_rear], True, vx[:n_rear], mx[:n_rear])
-        sig_f, tau_f = _stresses(p, x[n_rear:], False, vx[n_rear:], mx[n_rear:])
-        sigma = jnp.concatenate([sig_r, sig_f], axis=0)
-        tau = jnp.concatenate([tau_r, tau_f], axis=0)
+        out_r = fn(p, x[:n_rear], True, vx[:n_rear], mx[:n_rear])
+        out_f = fn(p, x[n_rear:], False, vx[n_rear:], mx[n_rear:])
+        out = tuple(jnp.concatenate([a, b], axis=0) for a, b in zip(out_r, out_f))
     else:
-        sigma, tau = _stresses(p, x, rear, vx, mx)
+        out = fn(p, x, rear, vx, mx)
+    return x, w, cx, sx, vx, out
+
+
+def _integrate(p: _Patch, rule: Rule, need_all: bool = True, split_reversal: bool = True):
+    """r b ∫ ... over the patch: returns (W, DP, T, thrust)."""
+    _, w, cx, sx, _, (sigma, tau) = _on_nodes(p, rule, split_reversal)
     W = jnp.sum(w * (sigma * cx + tau * sx), axis=0)
     DP = T = H = 0.0
     if need_all:

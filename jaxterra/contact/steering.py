@@ -1,0 +1,286 @@
+"""A wheel in three dimensions: slip i and slip angle beta (steering, side slip).
+
+After Ishigami, Miwa, Nagatani and Yoshida [1] (the same patch, stresses and angles as
+:mod:`jaxterra.contact.wong_reece`, angles theta from the downward vertical, positive forward;
+the wheel's heading is x, its axle y; the wheel centre moves at v_x = r omega (1 - i) along its
+heading and v_y = v_x tan beta across it):
+
+- longitudinal shear displacement ([1] eq. 7, the planar one)
+  j_x = r [(theta1 - theta) - (1 - i)(sin theta1 - sin theta)];
+- lateral shear displacement ([1] eq. 8) j_y = r (1 - i)(theta1 - theta) tan beta;
+- the shear stress from the soil's shear law on the resultant displacement
+  j = sqrt(j_x^2 + j_y^2), tau = ``soil.shear(soil, sigma, j)``, split in proportion:
+  tau_x = tau j_x / j, tau_y = tau j_y / j (the isotropic form of Jia et al. [3]; 0 at j = 0);
+- normal stress sigma: the soil's pressure-sinkage law on the Wong-Reece patch, unchanged;
+- side bulldozing on the flank pushed into the soil ([1] eqs. 14-16, after Hegedus [2]): a
+  blade of depth h(theta) = r (cos theta - cos theta1) resists with, per unit length,
+
+      R_b(h) = D1 (c h + D2 gamma h^2 / 2),
+      D1 = cot X_c + tan(X_c + phi),  D2 = cot X_c + cot^2 X_c / cot phi,  X_c = 45 deg - phi/2,
+
+  gamma = ``Soil.unit_weight`` [N/m^3], over the flank element (r - h cos theta) d theta. Its
+  mobilisation is a documented addition here: [1] applies the full R_b whenever beta != 0
+  (a jump at beta = 0); here R_b is mobilised with the flank's own lateral displacement as the
+  shear stress is, m = 1 - exp(-|j_y| / K_b) (the odd Janosi-Hanamoto factor,
+  :func:`jaxterra.laws.shear.mobilised`), so F_y is smooth and odd in beta and K_b -> 0
+  recovers [1]. ``bulldozing_factor`` scales R_b (1: Hegedus' passive-pressure form);
+- side-slip sinkage, a documented addition (``side_sinkage`` S_y, 0 by default: [1] as
+  written): the normal stress of the soil's pressure-sinkage law is divided by
+  1 + S_y |tan beta|, tan beta = v_y / v_x the side-slip velocity over the forward one, so a
+  wheel sliding sideways sinks deeper at the same load (as the longitudinal slip-sinkage ratios
+  of Lyasko and Ding do for slip i); the flank then bulldozes deeper;
+- resultants ([1] eqs. 10-13, rigid wheel), over [theta2, theta1]:
+
+      F_x = r b ∫ (tau_x cos theta - sigma sin theta)      (drawbar pull)
+      F_y = ∫ [r b tau_y + m R_b (r - h cos theta)]          (lateral force)
+      F_z = r b ∫ (tau_x sin theta + sigma cos theta)      (vertical force)
+      T   = r^2 b ∫ tau_x                                  (driving torque)
+      M_z = -∫ r sin theta [r b tau_y + m R_b (r - h cos theta)]   (self-aligning moment)
+
+  F_y > 0 for beta > 0 (it opposes the side slip); M_z is the moment about the vertical axis
+  through the axle, positive when it turns the heading toward the direction of travel (reduces
+  |beta|): a lateral force acting ahead of the axle (theta > 0) gives M_z < 0.
+
+At beta = 0, j_y = 0 and every planar force is the Wong-Reece one bit for bit (j = |j_x| and
+the shear law is odd). For a flexible tire the same displacements hold on the flat zone (the
+tread moves at the rim speed) and the flank depth is capped at the flat zone's. A second pass
+on a rut is not supported with a slip angle.
+
+References
+----------
+.. [1] Ishigami, G., Miwa, A., Nagatani, K. and Yoshida, K. (2007). Terramechanics-based model
+       for steering maneuver of planetary exploration rovers on loose deformable terrain.
+       J. Field Robotics 24(3), 233-250 (eqs. 7-16).
+.. [2] Hegedus, E. (1960). A simplified method for the determination of bulldozing resistance.
+       Land Locomotion Research Laboratory, Report 61, US Army Tank-Automotive Command.
+.. [3] Jia, Z., Smith, W. and Peng, H. (2011). Fast analytical models of wheeled locomotion in
+       deformable terrain for mobile robots. Proc. IEEE ICRA, 3390-3395.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from typing import Any
+
+import jax
+import jax.numpy as jnp
+import numpy as np
+
+from .._checks import Range, check_fields, check_range, in_domain, is_concrete
+from .._pytree import pytree_dataclass
+from ..forces import WheelForces
+from ..laws.shear import mobilised
+from ..quadrature import DEFAULT_PATCH_RULE, Rule
+from . import wong_reece as _wr
+from .base import ContactModel
+from .geometry import vers_xms
+
+__all__ = ["Steering", "SteeredForces", "STEERING_DOMAIN", "LATERAL_FIELDS",
+           "hegedus_coefficients", "bulldozing_resistance", "steered_forces", "steered_model"]
+
+#: the fields a steered wheel adds to :class:`jaxterra.forces.WheelForces` (and to
+#: :class:`jaxterra.OperatingPoint`)
+LATERAL_FIELDS = ("lateral_force", "aligning_moment")
+
+
+@jax.tree_util.register_dataclass
+@dataclasses.dataclass(frozen=True)
+class SteeredForces(WheelForces):
+    """:class:`jaxterra.forces.WheelForces` and the lateral resultants of a steered wheel.
+
+    Attributes
+    ----------
+    lateral_force : F_y, soil force along the axle [N], > 0 opposing the side slip (beta > 0)
+    aligning_moment : M_z, moment about the vertical through the axle [N m], > 0 when it
+        reduces |beta|
+    """
+
+    lateral_force: Any = 0.0
+    aligning_moment: Any = 0.0
+
+
+def hegedus_coefficients(phi):
+    """Hegedus' bulldozing coefficients (D1, D2) [-] at the friction angle phi [rad] ([1] eq. 16):
+    D1 = cot X_c + tan(X_c + phi), D2 = cot X_c + cot^2 X_c / cot phi, X_c = pi/4 - phi/2."""
+    xc = 0.25 * math.pi - 0.5 * phi
+    cot_xc = 1.0 / jnp.tan(xc)
+    d1 = cot_xc + jnp.tan(xc + phi)
+    d2 = cot_xc + cot_xc * cot_xc * jnp.tan(phi)
+    return d1, d2
+
+
+def bulldozing_resistance(soil, depth):
+    """R_b = D1 (c h + D2 gamma h^2 / 2) [N/m] of a blade of depth h [m] ([1] eq. 15),
+    c [Pa], phi and gamma = ``soil.unit_weight`` [N/m^3] of the soil."""
+    d1, d2 = hegedus_coefficients(soil.phi)
+    h = jnp.maximum(depth, 0.0)
+    return d1 * (soil.c * h + 0.5 * d2 * soil.unit_weight * h * h)
+
+
+#: documented domains of the steering model's own parameters
+STEERING_DOMAIN = {
+    "slip_angle": Range(lo=-0.5 * math.pi, hi=0.5 * math.pi, lo_open=True, hi_open=True,
+                        unit="[rad]"),
+    "bulldozing_factor": Range(lo=0.0, unit="[-]"),
+    "bulldozing_modulus": Range(lo=0.0, lo_open=True, unit="[m]"),
+    "side_sinkage": Range(lo=0.0, unit="[-]"),
+}
+
+
+@pytree_dataclass
+@dataclasses.dataclass(frozen=True)
+class Steering(ContactModel):
+    """Ishigami et al.'s steered wheel on the Wong-Reece patch (see the module docstring).
+
+    :func:`jaxterra.steady_state` builds one from ``slip_angle=``; it is also a contact model
+    of its own (``distribution=Steering(slip_angle=...)``). Array fields are traced: they vmap,
+    differentiate and are fitted by name (``"distribution.bulldozing_factor"``).
+
+    Parameters
+    ----------
+    slip_angle : beta [rad], in (-pi/2, pi/2): angle from the wheel's heading to its velocity
+    planar : the :class:`jaxterra.contact.WongReece` patch (c1, c2, c3, c4, exit_angle)
+    bulldozing_factor : multiplier of Hegedus' R_b [-] (1 by default; 0 switches it off)
+    bulldozing_modulus : K_b [m], the flank's lateral displacement that mobilises
+        1 - 1/e of R_b (default 5 mm)
+    side_sinkage : S_y [-], >= 0: sigma = p(z) / (1 + S_y |tan beta|) (default 0)
+    """
+
+    slip_angle: Any = 0.0
+    planar: Any = _wr.WongReece()
+    bulldozing_factor: Any = 1.0
+    bulldozing_modulus: Any = 0.005
+    side_sinkage: Any = 0.0
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.planar, _wr.WongReece):
+            raise ValueError(f"Steering.planar = {type(self.planar).__name__} must be a "
+                             "jaxterra.contact.WongReece")
+        check_fields("Steering", self, STEERING_DOMAIN)
+
+    def valid(self):
+        """Traced: the patch's coefficients and beta, the bulldozing factor and K_b in range."""
+        return self.planar.valid() & in_domain(self, STEERING_DOMAIN)
+
+    def forces(self, soil, gear, sinkage, slip, rule: Rule = DEFAULT_PATCH_RULE, *,
+               previous_sinkage=None) -> SteeredForces:
+        """Soil forces at sinkage z0 [m], slip i [-] and ``self.slip_angle`` (module docstring).
+
+        Returns
+        -------
+        :class:`SteeredForces` (vertical_force F_z, drawbar_pull F_x, torque T, thrust,
+        lateral_force F_y, aligning_moment M_z)
+        """
+        if previous_sinkage is not None:
+            raise ValueError("Steering.forces: previous_sinkage (a second pass on a rut) is not "
+                             "supported with a slip angle; use WongReece")
+        return steered_forces(self, soil, gear, sinkage, slip, rule)
+
+    def vertical_force(self, soil, gear, sinkage, slip, rule: Rule = DEFAULT_PATCH_RULE,
+                       **kwargs):
+        """F_z [N] only (what the sinkage solve evaluates)."""
+        return steered_forces(self, soil, gear, sinkage, slip, rule, need_all=False)
+
+    def rut_depth(self, soil, gear, sinkage, slip=0.0):
+        """Depth of the rut left behind [m] (that of the planar patch)."""
+        return self.planar.rut_depth(soil, gear, sinkage, slip)
+
+
+def _split_shear(soil, sigma, jx, jy):
+    """tau_x, tau_y = tau(j) j_x / j, tau(j) j_y / j with j = sqrt(j_x^2 + j_y^2) [Pa].
+
+    The law is evaluated at the resultant carrying the sign of j_x, j_s = sign(j_x) j (the law
+    being odd, tau(j_s) = sign(j_x) tau(j)); where j_y = 0, j_s is j_x itself, so tau_x is the
+    planar stress bit for bit. j = 0 gives 0 with finite gradients."""
+    j2 = jx * jx + jy * jy
+    pos = j2 > 0
+    sign = jnp.where(jx < 0, -1.0, 1.0)
+    j = jnp.where(jy == 0, jnp.abs(jx), jnp.sqrt(jnp.where(pos, j2, 1.0)))
+    j_signed = jnp.where(jy == 0, jx, sign * jnp.where(pos, j, 0.0))
+    tau_s = soil.shear(soil, sigma, j_signed)
+    j_safe = jnp.where(pos, j, 1.0)
+    return tau_s * (jnp.abs(jx) / j_safe), tau_s * (sign * jy / j_safe)
+
+
+def _flank_depth(p, vers_theta):
+    """h(theta) = r (cos theta - cos theta1) [m], capped on a tire at its flat zone's depth."""
+    h = p.radius * (p.vers1 - vers_theta)
+    if p.flat_front is not None:
+        h = jnp.minimum(h, p.radius * (p.vers1 - vers_xms(p.flat_front)[0]))
+    return jnp.maximum(h, 0.0)
+
+
+def steered_forces(model: Steering, soil, gear, sinkage, slip, rule: Rule = DEFAULT_PATCH_RULE,
+                   need_all: bool = True):
+    """:class:`SteeredForces` at sinkage z0 [m], slip i [-] and ``model.slip_angle`` (eqs. in
+    the module docstring); with ``need_all=False`` only F_z [N]."""
+    dist = model.planar
+    p = _wr._make_patch(dist, soil, gear, sinkage, slip)
+    x, w, cx, sx, vx, (sigma, jx) = _wr._on_nodes(p, rule, dist.split_reversal,
+                                                  _wr._normal_and_displacement)
+    tan_beta = jnp.tan(jnp.asarray(model.slip_angle))
+    if not (isinstance(model.side_sinkage, (int, float)) and model.side_sinkage == 0):
+        sigma = sigma / (1.0 + model.side_sinkage * jnp.abs(tan_beta))
+    lat = (1.0 - p.slip) * tan_beta  # v_y / (r omega) = (1 - i) tan beta
+    jy = p.radius * lat * (p.theta1 - x)
+    tau_x, tau_y = _split_shear(soil, sigma, jx, jy)
+    rb = p.radius * p.width
+    W = jnp.sum(w * (sigma * cx + tau_x * sx), axis=0)
+    if not need_all:
+        return rb * W
+    DP = jnp.sum(w * (tau_x * cx - sigma * sx), axis=0)
+    T = jnp.sum(w * tau_x, axis=0)
+    H = jnp.sum(w * tau_x * cx, axis=0)
+    h = _flank_depth(p, vx)
+    flank = (model.bulldozing_factor * bulldozing_resistance(soil, h)
+             * mobilised(jy / model.bulldozing_modulus) * (p.radius - h * cx))
+    side = rb * tau_y + flank  # lateral force per radian of patch [N/rad]
+    Fy = jnp.sum(w * side, axis=0)
+    Mz = -p.radius * jnp.sum(w * side * sx, axis=0)
+    shape = jnp.shape(p.theta1)
+    return SteeredForces(vertical_force=rb * W, drawbar_pull=rb * DP, torque=rb * p.radius * T,
+                         thrust=rb * H, entry_angle=p.theta1,
+                         exit_angle=jnp.broadcast_to(p.theta2, shape),
+                         lateral_force=Fy, aligning_moment=Mz)
+
+
+def steered_model(owner: str, model, slip, slip_angle, previous_sinkage=None, *,
+                  planar_at_zero: bool = True):
+    """(contact model, slip) of a solve at ``slip_angle`` beta [rad] (used by
+    :func:`jaxterra.steady_state`).
+
+    ``None``: ``model`` and ``slip`` unchanged. Otherwise a :class:`Steering` on the patch of
+    ``model`` (a :class:`WongReece`, or a ``Steering`` whose slip angle is replaced), with
+    ``slip`` broadcast against beta and the model's array parameters (the solve's batch
+    shape). With ``planar_at_zero``, a concrete beta that is 0 everywhere gives the planar
+    model itself (the planar solve bit for bit). ``ValueError`` for a concrete
+    |beta| >= pi/2, a track, a second pass on a rut or another contact model.
+    """
+    if slip_angle is None:
+        return model, slip
+    check_range(owner, "slip_angle", slip_angle, lo=-0.5 * math.pi, hi=0.5 * math.pi,
+                lo_open=True, hi_open=True, unit="[rad]")
+    name = type(model).__name__
+    if getattr(model, "closed_form", False) or not isinstance(model, (Steering, _wr.WongReece)):
+        raise ValueError(f"{owner}: slip_angle needs a WongReece or Steering distribution (a "
+                         f"wheel or tire); got {name}")
+    if previous_sinkage is not None:
+        raise ValueError(f"{owner}: slip_angle with previous_sinkage (a second pass on a rut) "
+                         "is not supported")
+    if not isinstance(slip_angle, jax.core.Tracer):
+        slip_angle = jnp.asarray(slip_angle, dtype=jnp.result_type(float))
+    planar = model.planar if isinstance(model, Steering) else model
+    if planar_at_zero and is_concrete(slip_angle) and not np.any(np.asarray(slip_angle)):
+        model = planar
+        leaves = [slip_angle]
+    else:
+        model = (dataclasses.replace(model, slip_angle=slip_angle)
+                 if isinstance(model, Steering) else Steering(slip_angle=slip_angle,
+                                                              planar=model))
+        leaves = jax.tree_util.tree_leaves(model)
+    shape = jnp.broadcast_shapes(jnp.shape(slip), *[jnp.shape(x) for x in leaves])
+    if shape != jnp.shape(slip):
+        slip = jnp.broadcast_to(slip, shape)
+    return model, slip
+
