@@ -182,3 +182,24 @@ def test_readme_extending_examples_run():
     for block in blocks:
         exec(block, ns)  # noqa: S102 - the README's own examples
         assert jt.status.describe(ns["op"].status) == "converged"
+
+
+def test_sweep_samples_the_extra_parameter_on_real_physics():
+    from jaxterra import sweep as sw
+
+    model = sw.Mobility(soil=SOIL, slips=(0.2,), metrics=("drawbar_pull_coefficient", "sinkage"))
+    samples = sw.SampleSpec({"pressure_sinkage.m": sw.Uniform(0.0, 4.0),
+                             "radius": sw.Fixed(0.4), "width": sw.Fixed(0.25),
+                             "load": sw.Fixed(LOAD)})
+    spec = sw.SweepSpec(samples, model=model, n_samples=16, chunk_size=16, seed=3)
+    r = sw.run_sweep(spec, progress=False)
+    m = r["pressure_sinkage.m"]
+    assert np.all(r["status"] == jt.status.CONVERGED) and np.ptp(m) > 2.0
+    # each sample ran on the user's law with its own m: the steady state of that soil
+    for k in (int(np.argmin(m)), int(np.argmax(m))):
+        soil = SOIL.replace(pressure_sinkage=Stiffening(m=float(m[k])))
+        op = jt.steady_state(soil, WHEEL, LOAD, 0.2)
+        assert r["sinkage"][k, 0] == pytest.approx(float(op.sinkage), rel=1e-5)
+    # a stiffer soil sinks less
+    order = np.argsort(m)
+    assert np.all(np.diff(r["sinkage"][order, 0]) < 0)

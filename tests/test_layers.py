@@ -158,3 +158,15 @@ def test_modules_stay_short():
     long = {str(p.relative_to(PKG)): n for p in PKG.rglob("*.py")
             if (n := len(p.read_text().splitlines())) > 500}
     assert not long, long
+
+
+@pytest.mark.parametrize("folder", ["fit", "sweep"])
+def test_functions_fit_on_a_screen(folder):
+    long = []
+    for p in (PKG / folder).rglob("*.py"):
+        for node in ast.walk(ast.parse(p.read_text())):
+            if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef)):
+                n = node.end_lineno - node.lineno + 1
+                if n > 80:
+                    long.append(f"{p.relative_to(PKG)}:{node.lineno} {node.name} ({n} lines)")
+    assert not long, long
