@@ -41,7 +41,7 @@ from typing import Any
 from ._tables import read_table
 from .soil import Soil
 
-__all__ = ["SOIL_PARAMETERS", "names", "entry", "soil", "table"]
+__all__ = ["SOIL_PARAMETERS", "TABLE_COLUMNS", "names", "entry", "soil", "table"]
 
 _WONG_SOURCE = (
     "Wong, J. Y. (2008). Theory of Ground Vehicles, 4th ed., Wiley, Table 2.3 'Values of terrain "
@@ -266,30 +266,40 @@ def soil(name: str, K: float | None = None, width: float | None = None) -> Soil:
     return Soil(c=e["c"], phi=e["phi"], k_c=k_c, k_phi=k_phi, n=e["n"], K=K)
 
 
-def table() -> list[dict[str, Any]]:
-    """One row per entry for documentation, in the units sources print.
+#: Columns of :func:`table`: key -> (unit as the sources print it, SI value -> printed value).
+TABLE_COLUMNS: dict[str, tuple[str, Any]] = {
+    "n": ("-", lambda e: e["n"]),
+    "k_c_kN/m^(n+1)": ("kN/m^(n+1)", lambda e: _scaled(e["k_c"], 1e-3)),
+    "k_phi_kN/m^(n+2)": ("kN/m^(n+2)", lambda e: _scaled(e["k_phi"], 1e-3)),
+    "k1_kPa/m^n": ("kPa/m^n", lambda e: _scaled(e.get("k1"), 1e-3)),
+    "k2_kPa/m^(n+1)": ("kPa/m^(n+1)", lambda e: _scaled(e.get("k2"), 1e-3)),
+    "c_kPa": ("kPa", lambda e: _scaled(e["c"], 1e-3)),
+    "phi_deg": ("deg", lambda e: _scaled(math.degrees(e["phi"]), 1.0)),
+    "K_mm": ("mm", lambda e: _scaled(e["K"], 1e3)),
+}
 
-    Keys: name, description, n, k_c [kN/m^(n+1)], k_phi [kN/m^(n+2)], k1 [kPa/m^n],
-    k2 [kPa/m^(n+1)], c [kPa], phi [deg], K [mm] (None where unpublished), source.
+
+def _scaled(v, factor: float, digits: int = 6):
+    """``v * factor`` rounded to ``digits`` significant digits (None stays None): the unit
+    conversion's binary residue (31.099999999999998) is not a digit the source printed."""
+    if v is None:
+        return None
+    return float(f"{v * factor:.{digits}g}")
+
+
+def table() -> list[dict[str, Any]]:
+    """One row per entry for documentation, in the units the sources print.
+
+    Each numeric key names its unit (see :data:`TABLE_COLUMNS`): name, description, n,
+    ``k_c_kN/m^(n+1)``, ``k_phi_kN/m^(n+2)``, ``k1_kPa/m^n``, ``k2_kPa/m^(n+1)``, ``c_kPa``,
+    ``phi_deg``, ``K_mm`` (None where not published: pass K to :func:`soil`), source. Values are
+    rounded to 6 significant digits (the SI values in :data:`SOIL_PARAMETERS` are exact).
     """
     rows = []
     for name in names():
         e = SOIL_PARAMETERS[name]
-
-        def kilo(v):
-            return None if v is None else v / 1e3
-
-        rows.append({
-            "name": name,
-            "description": e["description"],
-            "n": e["n"],
-            "k_c": kilo(e["k_c"]),
-            "k_phi": kilo(e["k_phi"]),
-            "k1": kilo(e.get("k1")),
-            "k2": kilo(e.get("k2")),
-            "c": e["c"] / 1e3,
-            "phi": math.degrees(e["phi"]),
-            "K": None if e["K"] is None else e["K"] * 1e3,
-            "source": e["source"],
-        })
+        row: dict[str, Any] = {"name": name, "description": e["description"]}
+        row.update({k: f(e) for k, (_, f) in TABLE_COLUMNS.items()})
+        row["source"] = e["source"]
+        rows.append(row)
     return rows

@@ -134,11 +134,24 @@ def test_table_rows_in_printed_units():
     rows = {r["name"]: r for r in catalogue.table()}
     assert set(rows) == set(catalogue.names())
     dry = rows["dry_sand"]
-    printed = (1.1, 0.99, 1528.43, 1.04)
-    assert (dry["n"], dry["k_c"], dry["k_phi"], dry["c"]) == pytest.approx(printed)
-    assert dry["phi"] == pytest.approx(28.0) and dry["K"] is None
-    assert rows["yolo_loam_moist_tilled"]["K"] == pytest.approx(13.0)
-    assert rows["yolo_loam_moist_tilled"]["k1"] == pytest.approx(73.64)
+    # Wong (2008) Table 2.3 prints exactly these digits; the table gives them back exactly
+    printed = (1.1, 0.99, 1528.43, 1.04, 28.0)
+    assert (dry["n"], dry["k_c_kN/m^(n+1)"], dry["k_phi_kN/m^(n+2)"], dry["c_kPa"],
+            dry["phi_deg"]) == printed
+    assert dry["K_mm"] is None
+    assert rows["lete_sand"]["phi_deg"] == 31.1  # not 31.099999999999998
+    assert rows["yolo_loam_moist_tilled"]["K_mm"] == 13.0
+    assert rows["yolo_loam_moist_tilled"]["k1_kPa/m^n"] == 73.64
+    # every numeric key names its unit; the SI entry and the printed value agree to 6 digits
+    for r in rows.values():
+        assert set(r) == {"name", "description", "source", *catalogue.TABLE_COLUMNS}
+        e = catalogue.entry(r["name"])
+        if r["c_kPa"] is not None:
+            assert r["c_kPa"] == pytest.approx(e["c"] / 1e3, rel=5e-6)
+        assert r["phi_deg"] == pytest.approx(math.degrees(e["phi"]), rel=5e-6)
+        for v in r.values():
+            if isinstance(v, float):
+                assert v == float(f"{v:.6g}")
 
 
 def test_pressure_sinkage_figure_draws_bekker_curves():

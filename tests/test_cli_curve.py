@@ -38,9 +38,9 @@ def test_curve_table_plot_and_csv(tmp_path):
     soil = Soil(1000.0, np.radians(30.0), 5000.0, 8e5, 1.0, 0.02)
     op = performance_curve(soil, FlexibleTire(0.4, 0.3, 3e4, 1e4), 3000.0,
                            jnp.linspace(0.0, 0.8, 5))
-    got = np.array([float(r["drawbar_pull_N"]) for r in written])
+    got = np.array([float(r["drawbar_pull [N]"]) for r in written])
     np.testing.assert_allclose(got, np.asarray(op.drawbar_pull), rtol=1e-4, atol=1e-3)
-    np.testing.assert_allclose([float(r["sinkage_m"]) for r in written],
+    np.testing.assert_allclose([float(r["sinkage [m]"]) for r in written],
                                np.asarray(op.sinkage), rtol=1e-4)
     assert all(r["status"] == "converged" for r in written)
     # the rigid wheel sinks deeper than this soft tire
@@ -50,7 +50,7 @@ def test_curve_table_plot_and_csv(tmp_path):
 
 @pytest.mark.parametrize("args, message", [
     (["--load", "-5"], "steady_state.load"),
-    (["--load", "3000", "--slip-max", "1.5"], "curve.slip_max"),
+    (["--load", "3000", "--slip-max", "1.5"], "--slip-max"),
 ])
 def test_bad_input_fails_cleanly(args, message):
     res = cli(*SOIL_ARGS, "--radius", "0.4", "--width", "0.3", *args)
@@ -73,10 +73,10 @@ def test_catalogue_soil():
               "--load", "2000", "--slip-steps", "3")
     assert res.returncode == 0, res.stderr
     rows = list(csv.DictReader(res.stdout.splitlines()))
-    assert len(rows) == 3 and rows[0]["slip"] == "-0.2"
+    assert len(rows) == 3 and rows[0]["slip [-]"] == "-0.2"
     expect = performance_curve(catalogue.soil("dry_sand", K=0.01), RigidWheel(0.4, 0.3), 2000.0,
                                jnp.linspace(-0.2, 0.8, 3))
-    np.testing.assert_allclose([float(r["sinkage_m"]) for r in rows], np.asarray(expect.sinkage),
+    np.testing.assert_allclose([float(r["sinkage [m]"]) for r in rows], np.asarray(expect.sinkage),
                                rtol=1e-4)
     # without K the catalogue's own message comes through
     res = cli("--soil", "dry_sand", "--radius", "0.4", "--width", "0.3", "--load", "2000")

@@ -22,8 +22,8 @@ def test_simulate_writes_csv_and_plot(tmp_path):
     assert p.returncode == 0, p.stderr
     with out.open() as fh:
         rows = list(csv.DictReader(fh))
-    assert len(rows) == 11
-    assert float(rows[0]["speed_m_s"]) > 1.5 and float(rows[-1]["x_m"]) > 0.2
+    assert len(rows) == 11  # --save-every 10 of 100 steps
+    assert float(rows[0]["speed [m/s]"]) > 1.5 and float(rows[-1]["x [m]"]) > 0.2
     assert png.stat().st_size > 1000
     assert "distance" in p.stderr
 

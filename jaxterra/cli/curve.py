@@ -4,24 +4,36 @@ The soil is a catalogue entry (``--soil NAME``, see ``jaxterra.catalogue.names()
 SI values (``--c --phi-deg --k-c --k-phi --n --K``; explicit values also override single fields
 of a catalogue entry). A rigid wheel by default; ``--inflation`` (and ``--carcass``) make it a
 flexible tire. The table is printed as CSV (and written with ``--out``); ``--plot`` saves DP/W
-against slip as a PNG.
+and the tractive efficiency against slip as a PNG.
+
+Output CSV: one row per slip; every header carries its unit, ``name [unit]`` ([-]
+dimensionless): slip [-], sinkage [m], entry_angle [deg], vertical_force [N], drawbar_pull [N],
+drawbar_pull_coefficient [-] (DP/W), torque [N m], thrust [N], tractive_efficiency [-]
+(DP v / (T omega), in [0, 1]; empty where DP <= 0, where it is not defined), status (words of
+jaxterra.status). Points that did not converge keep their row and status and are counted on
+stderr; they are left out of the plot.
 
 Example::
 
     jaxterra curve --c 1000 --phi-deg 30 --k-c 5000 --k-phi 8e5 --n 1.0 --K 0.02 \\
         --radius 0.4 --width 0.3 --load 3000 --slip-min 0 --slip-max 0.8 --slip-steps 9
+    jaxterra curve --soil lete_sand --K 0.01 --radius 0.3 --width 0.15 --load 1500 --quiet \\
+        --out curve.csv
 """
 
 from __future__ import annotations
 
 import argparse
-import csv
-import io
 import math
 import sys
 
-_COLUMNS = ("slip", "sinkage_m", "entry_angle_deg", "vertical_force_N", "drawbar_pull_N",
-            "dp_over_load", "torque_Nm", "thrust_N", "tractive_efficiency", "status")
+from ._common import bounded, csv_text, finite_float, output_file, write_text
+
+_COLUMNS = ("slip [-]", "sinkage [m]", "entry_angle [deg]", "vertical_force [N]",
+            "drawbar_pull [N]", "drawbar_pull_coefficient [-]", "torque [N m]", "thrust [N]",
+            "tractive_efficiency [-]", "status")
+#: most slips in one curve (each is one steady-state solve)
+MAX_SLIP_STEPS = 10_000
 _SOIL_FIELDS = ("c", "phi", "k_c", "k_phi", "n", "K")
 
 
@@ -30,22 +42,27 @@ def add_parser(sub) -> None:
                        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     s = p.add_argument_group("soil")
     s.add_argument("--soil", help="catalogue entry name")
-    s.add_argument("--c", type=float, help="cohesion [Pa]")
-    s.add_argument("--phi-deg", type=float, help="friction angle [deg]")
-    s.add_argument("--k-c", type=float, help="cohesive modulus k_c [N/m^(n+1)]")
-    s.add_argument("--k-phi", type=float, help="frictional modulus k_phi [N/m^(n+2)]")
-    s.add_argument("--n", type=float, help="sinkage exponent [-]")
-    s.add_argument("--K", type=float, help="shear deformation modulus [m]")
+    s.add_argument("--c", type=finite_float, help="cohesion [Pa]")
+    s.add_argument("--phi-deg", type=finite_float, help="friction angle [deg]")
+    s.add_argument("--k-c", type=finite_float, help="cohesive modulus k_c [N/m^(n+1)]")
+    s.add_argument("--k-phi", type=finite_float, help="frictional modulus k_phi [N/m^(n+2)]")
+    s.add_argument("--n", type=finite_float, help="sinkage exponent [-]")
+    s.add_argument("--K", type=finite_float, help="shear deformation modulus [m]")
     g = p.add_argument_group("running gear")
-    g.add_argument("--radius", type=float, required=True, help="wheel radius [m]")
-    g.add_argument("--width", type=float, required=True, help="wheel width [m]")
-    g.add_argument("--inflation", type=float, help="tire inflation pressure [Pa] (flexible tire)")
-    g.add_argument("--carcass", type=float, default=0.0, help="carcass pressure [Pa] (default 0)")
+    g.add_argument("--radius", type=finite_float, required=True, help="wheel radius [m]")
+    g.add_argument("--width", type=finite_float, required=True, help="wheel width [m]")
+    g.add_argument("--inflation", type=finite_float,
+                   help="tire inflation pressure [Pa] (flexible tire)")
+    g.add_argument("--carcass", type=finite_float, default=0.0,
+                   help="carcass pressure [Pa] (default 0)")
     o = p.add_argument_group("operating points")
-    o.add_argument("--load", type=float, required=True, help="vertical load [N]")
-    o.add_argument("--slip-min", type=float, default=-0.2, help="first slip [-] (default -0.2)")
-    o.add_argument("--slip-max", type=float, default=0.8, help="last slip [-] (default 0.8)")
-    o.add_argument("--slip-steps", type=int, default=21, help="number of slips (default 21)")
+    o.add_argument("--load", type=finite_float, required=True, help="vertical load [N]")
+    o.add_argument("--slip-min", type=bounded(float, -1.0, 1.0), default=-0.2,
+                   help="first slip [-] in [-1, 1] (default -0.2)")
+    o.add_argument("--slip-max", type=bounded(float, -1.0, 1.0), default=0.8,
+                   help="last slip [-] in [-1, 1] (default 0.8)")
+    o.add_argument("--slip-steps", type=bounded(int, 1, MAX_SLIP_STEPS), default=21,
+                   help=f"number of slips, 1 to {MAX_SLIP_STEPS} (default 21)")
     p.add_argument("--out", help="write the table to this CSV file")
     p.add_argument("--plot", help="save DP/W against slip to this PNG file")
     p.add_argument("--quiet", action="store_true", help="do not print the table")
@@ -78,44 +95,33 @@ def run(args) -> int:
     import numpy as np
 
     from ..gear import FlexibleTire, RigidWheel
-    from ..soil import check_range
+    from ..plot._units import defined_efficiency, failed_note
     from ..status import describe
     from ..steady import performance_curve
 
+    output_file(args.out, "--out")
+    output_file(args.plot, "--plot")
     soil = _soil(args)
     if args.inflation is None:
         gear = RigidWheel(args.radius, args.width)
     else:
         gear = FlexibleTire(args.radius, args.width, args.inflation, args.carcass)
-    check_range("curve", "slip_steps", args.slip_steps, lo=1, unit="[-]")
-    check_range("curve", "slip_min", args.slip_min, lo=-1.0, hi=1.0, unit="[-]")
-    check_range("curve", "slip_max", args.slip_max, lo=-1.0, hi=1.0, unit="[-]")
     slips = np.linspace(args.slip_min, args.slip_max, args.slip_steps)
     op = performance_curve(soil, gear, args.load, jnp.asarray(slips))
 
-    rows = []
-    for k in range(slips.size):
-        rows.append({
-            "slip": f"{float(op.slip[k]):.6g}",
-            "sinkage_m": f"{float(op.sinkage[k]):.6g}",
-            "entry_angle_deg": f"{math.degrees(float(op.entry_angle[k])):.6g}",
-            "vertical_force_N": f"{float(op.vertical_force[k]):.6g}",
-            "drawbar_pull_N": f"{float(op.drawbar_pull[k]):.6g}",
-            "dp_over_load": f"{float(op.drawbar_pull[k]) / args.load:.6g}",
-            "torque_Nm": f"{float(op.torque[k]):.6g}",
-            "thrust_N": f"{float(op.thrust[k]):.6g}",
-            "tractive_efficiency": f"{float(op.tractive_efficiency[k]):.6g}",
-            "status": describe(int(op.status[k])),
-        })
-    buf = io.StringIO()
-    writer = csv.DictWriter(buf, fieldnames=_COLUMNS, lineterminator="\n")
-    writer.writeheader()
-    writer.writerows(rows)
+    eta = defined_efficiency(op.tractive_efficiency, op.drawbar_pull)
+    rows = [[op.slip[k], op.sinkage[k], math.degrees(float(op.entry_angle[k])),
+             op.vertical_force[k], op.drawbar_pull[k], float(op.drawbar_pull[k]) / args.load,
+             op.torque[k], op.thrust[k], eta[k], describe(int(op.status[k]))]
+            for k in range(slips.size)]
+    text = csv_text(list(_COLUMNS), rows)
     if not args.quiet:
-        sys.stdout.write(buf.getvalue())
+        sys.stdout.write(text)
     if args.out:
-        with open(args.out, "w", newline="") as fh:
-            fh.write(buf.getvalue())
+        write_text(args.out, text)
+    note = failed_note(op.status)
+    if note:
+        print(f"jaxterra curve: warning: {note}; their rows carry the status", file=sys.stderr)
     if args.plot:
         from ..plot.wheel import drawbar_pull_curve
 

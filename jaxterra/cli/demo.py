@@ -16,11 +16,12 @@ from __future__ import annotations
 import argparse
 import csv
 import json
+import math
 import os
 import sys
 import time
 
-from ._common import headless_matplotlib
+from ._common import headless_matplotlib, output_dir
 
 
 def add_parser(sub) -> None:
@@ -116,7 +117,8 @@ def _tire(out: str, summary: dict) -> None:
                     (soft, f"flexible tire, {p_kpa / 2:.0f} kPa"), (rigid, "rigid wheel")):
         ax1.plot(slips * 100, np.asarray(op.drawbar_pull) / load, label=lab)
         ax2.plot(slips * 100, np.asarray(op.sinkage) * 1e3, label=lab)
-    ax1.plot(slips * 100, measured, "k--", label=f"measured, test {row['test']} (Table 4 fit)")
+    ax1.plot(slips * 100, measured, "k--",
+             label=f"paper's fitted equation to test {row['test']} (Table 4), not measurements")
     ax1.set(xlabel="slip [%]", ylabel="DP / W [-]",
             title=f"18.4R38 on {soil_name.replace('_', ' ')}, W = {load / 1e3:.1f} kN")
     ax2.set(xlabel="slip [%]", ylabel="sinkage [mm]", title="sinkage")
@@ -127,7 +129,7 @@ def _tire(out: str, summary: dict) -> None:
     plt.close(fig)
     table = [{"slip": float(s), "dpw_flexible": float(a), "dpw_flexible_half_pressure": float(b),
               "dpw_rigid": float(c), "sinkage_flexible_m": float(d), "sinkage_rigid_m": float(e),
-              "dpw_measured": float(f)}
+              "dpw_paper_fit_table4": float(f)}
              for s, a, b, c, d, e, f in zip(slips, flex.drawbar_pull / load,
                                             soft.drawbar_pull / load, rigid.drawbar_pull / load,
                                             flex.sinkage, rigid.sinkage, measured)]
@@ -139,7 +141,7 @@ def _tire(out: str, summary: dict) -> None:
                                     "rigid": float(np.interp(0.2, slips, rigid.sinkage))},
         "dpw_at_20pct_slip": {"flexible": float(np.interp(0.2, slips, flex.drawbar_pull / load)),
                               "rigid": float(np.interp(0.2, slips, rigid.drawbar_pull / load)),
-                              "measured": float(np.interp(0.2, slips, measured))},
+                              "paper_fit_table4": float(np.interp(0.2, slips, measured))},
         "status": status.count(np.concatenate([np.ravel(flex.status), np.ravel(rigid.status)])),
     }
     summary["_tire_test"] = (test, soil)
@@ -209,10 +211,9 @@ def _jsonable(x):
 
 
 def run(args) -> int:
-    if args.samples < 1:
-        raise ValueError(f"--samples = {args.samples} must be >= 1")
-    out = args.out
-    os.makedirs(out, exist_ok=True)
+    if not 1 <= args.samples <= 10**7:
+        raise ValueError(f"--samples = {args.samples} must be in [1, 10000000]")
+    out = output_dir(args.out, "--out")
     prog = _Progress(args.quiet, 5)
     summary: dict = {"output_folder": os.path.abspath(out)}
     prog.step("M113 track in Detroit loam: Bevameter vs Penetro-Shear")
@@ -228,4 +229,64 @@ def run(args) -> int:
     with open(os.path.join(out, "summary.json"), "w") as fh:
         json.dump(_jsonable(summary), fh, indent=1)
     prog.done(out)
+    report = _report(summary)
+    with open(os.path.join(out, "report.txt"), "w") as fh:
+        fh.write(report)
+    sys.stdout.write(report)
     return 0
+
+
+def _report(summary: dict) -> str:
+    """A short plain-text report: what the demo found, how each model matches its reference."""
+    lines = ["jaxterra demo: what was found", ""]
+    m = summary.get("m113", {})
+    cases = m.get("per_case", [])
+    lines.append("1. M113 track, Detroit loam (Chang & Baker 1973): eqs. 1-4 against the "
+                 "authors' predicted")
+    lines.append("   tables (the paper's predictions, not measurements):")
+    for c in cases:
+        err = c.get("DP_over_W_max_abs_error")
+        txt = f", DP/W within {err:.3f} of the authors' table" if isinstance(err, float) else ""
+        lines.append(f"   {c.get('condition', '?')}, {c.get('device', '?')}: fitted K = "
+                     f"{c.get('K_in', float('nan')):.2f} in{txt}")
+    verdict = "yes" if m.get("penetro_shear_predicts_less_drawbar_pull") else "no"
+    lines.append(f"   Penetro-Shear values predict less drawbar pull than Bevameter values "
+                 f"(the paper's finding): {verdict}")
+    t = summary.get("tire", {})
+    d = t.get("dpw_at_20pct_slip", {})
+    if d:
+        ref = d.get("paper_fit_table4")
+        flex = d.get("flexible")
+        gap = 100 * (flex - ref) / ref if ref else float("nan")
+        lines += ["", "2. 18.4R38 tire, Yolo loam (Upadhyaya & Wulfsohn 1993), DP/W at 20 % slip:",
+                  f"   flexible tire model {flex:.3f}, rigid wheel {d.get('rigid', 0):.3f}; "
+                  f"the paper's fitted equation to measured test 1: {ref:.3f}",
+                  f"   (model {gap:+.0f} %). The model's soil values come from plate and shear "
+                  "tests, not from",
+                  "   this traction test; section 3 fits c, phi, K to the test itself."]
+    f = summary.get("fit", {})
+    if f:
+        vals = f.get("values", {})
+        parts = []
+        for n, v in vals.items():
+            if v is None:
+                parts.append(f"{n} at bound")
+            elif n == "phi":
+                parts.append(f"phi = {math.degrees(v):.1f} deg")
+            elif n == "c":
+                parts.append(f"c = {v / 1e3:.2f} kPa")
+            elif n == "K":
+                parts.append(f"K = {v * 1e3:.1f} mm")
+        r2 = f.get("r_squared", {})
+        lines += ["", "3. Soil fitted to that traction test (measured drawbar pull and torque):",
+                  f"   {', '.join(parts)}; status {f.get('status')}; R^2 "
+                  + ", ".join(f"{q} {v:.3f}" for q, v in r2.items())]
+    sw = (summary.get("sweep") or {}).get("summary") or {}
+    go = (sw.get("metrics") or {}).get("go")
+    if go:
+        lines += ["", f"4. Monte-Carlo go/no-go ({sw.get('n_used')} of {sw.get('n_samples')} "
+                  "samples converged):",
+                  f"   P(go) = {go['probability']:.3f}, 95 % interval "
+                  f"[{go['ci_low']:.3f}, {go['ci_high']:.3f}]"]
+    lines += ["", f"Figures, tables and summary.json in {summary.get('output_folder')}", ""]
+    return "\n".join(lines)

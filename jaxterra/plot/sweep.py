@@ -56,18 +56,29 @@ def go_probability_map(result, strength: str | None = None, *, slope: str = "slo
     n, _, _ = np.histogram2d(s, y, bins=(se, ye))
     k, _, _ = np.histogram2d(s, y, bins=(se, ye), weights=go)
     p = np.where(n >= min_count, k / np.maximum(n, 1), np.nan)
-    fig = Figure(figsize=(6, 4.5))
+    fig = Figure(figsize=(6, 4.5), layout="constrained")
     ax = fig.add_subplot()
     mesh = ax.pcolormesh(se, ye, p.T, vmin=0.0, vmax=1.0, cmap="RdYlGn", shading="flat")
     fig.colorbar(mesh, ax=ax, label="P(go)")
     ax.set_xlabel("slope [deg]")
     ax.set_ylabel(f"{strength} {_UNITS.get(strength, '')}".strip())
-    ax.set_title("go/no-go probability (peak DP/W > sin slope)")
+    from ._units import failed_note
+
+    note = failed_note(cols["status"], "samples") if "status" in cols else ""
+    ax.set_title("go/no-go probability (peak DP/W > sin slope)"
+                 + (f"\n{note}, left out" if note else ""), fontsize=10)
     return fig
 
 
 def histograms(result, columns: list[str] | None = None, *, bins: int = 40) -> Figure:
-    """Histograms of output columns over converged samples (one panel per column and slip)."""
+    """Histograms of output columns over converged samples (one panel per column and slip).
+
+    Each panel's x axis carries the metric's unit; samples that did not converge are left out
+    and counted in the figure's title. Tractive efficiencies are shown only where defined
+    (DP > 0, so in [0, 1]); a required slip is shown only for samples that climb.
+    """
+    from ._units import defined_efficiency, failed_note, label
+
     cols = result.columns
     used = _used(result)
     if columns is None:
@@ -76,24 +87,37 @@ def histograms(result, columns: list[str] | None = None, *, bins: int = 40) -> F
     panels = []
     for name in columns:
         a = np.asarray(cols[name])[used]
+        if name == "tractive_efficiency":
+            a = defined_efficiency(a)
+        if name == "required_slip" and "go" in cols:
+            a = np.where(np.asarray(cols["go"])[used].astype(bool), a.astype(float), np.nan)
         if a.ndim == 1:
-            panels.append((name, a))
+            panels.append((name, name, a))
         else:
             flat = a.reshape(a.shape[0], -1)
             for j in range(flat.shape[1]):
                 lab = f"i={slips[j]:g}" if len(slips) == flat.shape[1] else str(j)
-                panels.append((f"{name} [{lab}]", flat[:, j]))
+                panels.append((f"{name} [{lab}]", name, flat[:, j]))
     ncol = min(3, max(1, len(panels)))
     nrow = max(1, math.ceil(len(panels) / ncol))
-    fig = Figure(figsize=(4 * ncol, 3 * nrow), layout="constrained")
-    for j, (title, a) in enumerate(panels):
+    fig = Figure(figsize=(4 * ncol, 3 * nrow + 0.4), layout="constrained")
+    for j, (title, name, a) in enumerate(panels):
         ax = fig.add_subplot(nrow, ncol, j + 1)
         if a.dtype == bool:
             ax.bar(["no-go", "go"], [np.sum(~a), np.sum(a)], color=["tab:red", "tab:green"])
+            ax.set_xlabel(name)
         else:
-            ax.hist(a.astype(float), bins=bins, color="tab:blue")
+            a = a.astype(float)
+            fin = np.isfinite(a)
+            ax.hist(a[fin], bins=bins, color="tab:blue")
+            ax.set_xlabel(label(name))
+            if (~fin).any():
+                title += f" ({int((~fin).sum())} undefined)"
         ax.set_title(title, fontsize=9)
         ax.set_ylabel("samples")
+    note = failed_note(cols["status"], "samples") if "status" in cols else ""
+    fig.suptitle(f"{int(used.sum())} converged samples" + (f"; {note}" if note else ""),
+                 fontsize=10)
     return fig
 
 

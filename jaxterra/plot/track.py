@@ -12,8 +12,8 @@ def m113_drawbar_pull(rows=None, fig=None):
     three panels).
 
     Lines: eqs. (1)-(4) of Chang & Baker (1973) with Table 1's values and the per-curve fitted K
-    (:func:`jaxterra.seeds.chang_baker.m113_comparison`, :func:`jaxterra.seeds.chang_baker.m113_curve`); markers: the
-    authors' predicted tables.
+    (:func:`jaxterra.seeds.chang_baker.m113_comparison`,
+    :func:`jaxterra.seeds.chang_baker.m113_curve`); markers: the authors' predicted tables.
 
     Parameters
     ----------

@@ -62,6 +62,10 @@ def stress_distribution(soil, gear, sinkage, slip, *, c1=0.43, c2=0.32, exit_ang
 def drawbar_pull_curve(curves, *, ax=None, efficiency=False) -> Figure:
     """DP/W [-] against slip [-] for one or several performance curves.
 
+    Points whose solve did not converge are left out and counted in the legend ("3 of 21
+    points not converged (buried: 3)"). The tractive efficiency DP v / (T omega) is drawn only
+    where it is defined, DP > 0 (so in [0, 1]); its axis spans [0, 1].
+
     Parameters
     ----------
     curves : a :class:`jaxterra.OperatingPoint` from :func:`jaxterra.performance_curve`
@@ -69,23 +73,31 @@ def drawbar_pull_curve(curves, *, ax=None, efficiency=False) -> Figure:
     ax : optional Axes to draw into
     efficiency : also plot the tractive efficiency on a second y axis
     """
+    from ._units import defined_efficiency, failed_note
+
     if not isinstance(curves, dict):
         curves = {None: curves}
     fig, ax = _axes(ax, (6.0, 4.0))
     ax2 = ax.twinx() if efficiency else None
+    notes = []
     for label, op in curves.items():
         slip = np.asarray(op.slip)
         dpw = np.asarray(op.drawbar_pull) / np.asarray(op.load)
         ok = np.asarray(op.status) == 0
+        note = failed_note(op.status)
+        if note:
+            notes.append(f"{label}: {note}" if label is not None else note)
+            label = f"{label} ({note})" if label is not None else note
         line, = ax.plot(slip[ok], dpw[ok], "o-", ms=3, label=label)
         if ax2 is not None:
-            ax2.plot(slip[ok], np.asarray(op.tractive_efficiency)[ok], ":",
-                     color=line.get_color())
+            eta = defined_efficiency(op.tractive_efficiency, op.drawbar_pull)
+            ax2.plot(slip[ok], eta[ok], ":", color=line.get_color())
     ax.axhline(0.0, color="0.6", lw=0.8)
     ax.set_xlabel("slip i [-]")
     ax.set_ylabel("drawbar pull / load DP/W [-]")
     if ax2 is not None:
-        ax2.set_ylabel("tractive efficiency (dotted) [-]")
-    if any(label is not None for label in curves):
-        ax.legend()
+        ax2.set_ylabel("tractive efficiency (dotted, where DP > 0) [-]")
+        ax2.set_ylim(0.0, 1.0)
+    if any(label is not None for label in curves) or notes:
+        ax.legend(fontsize="small")
     return fig

@@ -15,7 +15,11 @@ name (config)       parameters            transform of z ~ N(0, 1)
 =================== ===================== ===================================================
 ``fixed``           value                 x = value
 ``normal``          mean, std             x = mean + std z
-``lognormal``       mu, sigma             x = exp(mu + sigma z)  (mu, sigma of log x)
+``lognormal``       median, cv            x = exp(mu + sigma z), mu = log(median),
+                                          sigma = sqrt(log(1 + cv^2)) (cv = std/mean of x)
+                    or mean, std          of x itself: sigma^2 = log(1 + (std/mean)^2),
+                                          mu = log(mean) - sigma^2/2
+                    or mu, sigma          of log x (the underlying normal)
 ``uniform``         low, high             x = low + (high - low) Phi(z)
 ``truncated_normal`` mean, std, low, high x = mean + std Phi^-1(Phi(a) + Phi(z)(Phi(b) - Phi(a))),
                                           a = (low - mean)/std, b = (high - mean)/std
@@ -25,6 +29,13 @@ Phi is the standard normal distribution function (``jax.scipy.special.ndtr``) an
 inverse (``ndtri``). The truncated normal is sampled by the inverse-CDF method in the tail that
 is further from the mean (by symmetry), which keeps float32 accuracy for truncation points a few
 standard deviations out.
+
+A log-normal is asked in the terms one measures: its median and coefficient of variation
+(``{"dist": "lognormal", "median": 1.5e6, "cv": 0.3}``), or the mean and standard deviation of
+x itself; ``mu`` and ``sigma`` of log x are still accepted. A normal's spread may also be given
+as a coefficient of variation (``{"dist": "normal", "mean": 1000.0, "cv": 0.4}``, std = cv
+|mean|). The object always holds ``mu`` and ``sigma`` (``to_config`` writes those), so the three
+forms of one distribution describe the same sweep.
 """
 
 from __future__ import annotations
@@ -136,6 +147,14 @@ class LogNormal(Distribution):
     def __post_init__(self):
         check_range("LogNormal", "mu", self.mu)
         check_range("LogNormal", "sigma", self.sigma, lo=0.0)
+
+    @classmethod
+    def from_median_cv(cls, median: float, cv: float) -> LogNormal:
+        """The log-normal with median ``median`` (> 0, units of x) and coefficient of variation
+        ``cv`` = std/mean of x (>= 0, [-]): mu = log(median), sigma = sqrt(log(1 + cv^2))."""
+        check_range("LogNormal", "median", median, lo=0.0, lo_open=True)
+        check_range("LogNormal", "cv", cv, lo=0.0)
+        return cls(mu=math.log(median), sigma=math.sqrt(math.log1p(cv**2)))
 
     @classmethod
     def from_mean_std(cls, mean: float, std: float) -> LogNormal:
@@ -259,6 +278,32 @@ def _number(where: str, key: str, value: Any) -> float:
     return float(value)
 
 
+# alternative parameter forms: dist -> ((keys), converter to the canonical keys)
+_FORMS: dict[str, tuple[tuple[tuple[str, ...], Any], ...]] = {
+    "lognormal": (
+        (("median", "cv"), lambda v: {"mu": math.log(v["median"]),
+                                      "sigma": math.sqrt(math.log1p(v["cv"] ** 2))}),
+        (("mean", "std"), lambda v: LogNormal.from_mean_std(v["mean"], v["std"]).params()),
+    ),
+    "normal": ((("mean", "cv"), lambda v: {"mean": v["mean"], "std": v["cv"] * abs(v["mean"])}),),
+}
+
+
+def _alternative_form(where: str, kind: str, cfg: dict) -> dict | None:
+    """The canonical parameters of a distribution given in one of its other forms, or None."""
+    given = set(cfg) - {"dist"}
+    for keys, convert in _FORMS.get(kind, ()):
+        if given != set(keys):
+            continue
+        vals = {k: _number(where, k, cfg[k]) for k in keys}
+        for k in ("median", "cv", "std", "mean"):
+            if k in vals and not (kind == "normal" and k == "mean"):
+                check_range(where, k, vals[k], lo=0.0, lo_open=k in ("median", "mean"))
+        check_range(where, keys[0], vals[keys[0]])
+        return dict(convert(vals))
+    return None
+
+
 def distribution_from_config(where: str, cfg: Any) -> Distribution:
     """Build a distribution from a config entry: a number (fixed) or ``{"dist": name, ...}``.
 
@@ -287,15 +332,20 @@ def distribution_from_config(where: str, cfg: Any) -> Distribution:
             f"{sorted(DISTRIBUTIONS)}"
         )
     required, optional = _KEYS[kind]
+    alt = _alternative_form(where, kind, cfg)
+    if alt is not None:
+        cfg = {"dist": kind, **alt}
+    forms = [list(required) + list(optional)] + [list(k) for k, _ in _FORMS.get(kind, ())]
     unknown = sorted(set(cfg) - {"dist", *required, *optional})
     if unknown:
         raise ValueError(
             f"{where}: unknown key(s) {unknown} for dist {kind!r}; expected "
-            f"{list(required) + list(optional)}"
+            + " or ".join(str(f) for f in forms)
         )
     missing = [k for k in required if k not in cfg]
     if missing:
-        raise ValueError(f"{where}: dist {kind!r} needs key(s) {missing}")
+        alt_txt = "".join(f" (or {list(k)})" for k, _ in _FORMS.get(kind, ()))
+        raise ValueError(f"{where}: dist {kind!r} needs key(s) {missing}{alt_txt}")
     vals = {k: _number(where, k, cfg[k]) for k in required}
     vals.update({k: _number(where, k, cfg.get(k, d)) for k, d in optional.items()})
     # validation with the config path in the message

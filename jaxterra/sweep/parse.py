@@ -40,6 +40,15 @@ def _int(cfg, name, default, lo):
     return v
 
 
+def _seed(cfg) -> int:
+    v = cfg.get("seed", 0)
+    if isinstance(v, bool) or not isinstance(v, int):
+        raise ValueError(f"seed = {v!r} is not an integer; valid range [0, 2**64 - 1]")
+    if not 0 <= v <= 2**64 - 1:
+        raise ValueError(f"seed = {v!r} is outside the valid range [0, 2**64 - 1]")
+    return v
+
+
 def _float(where, v, **rng):
     if isinstance(v, bool) or not isinstance(v, (int, float)):
         raise ValueError(f"{where} = {v!r} is not a number")
@@ -185,7 +194,7 @@ def spec_fields(config: dict[str, Any], *, soil=None) -> dict[str, Any]:
     if unknown:
         raise ValueError(f"unknown config key(s) {unknown}; known: {sorted(_TOP)}")
     n_samples = _int(config, "n_samples", 1000, 1)
-    seed = _int(config, "seed", 0, 0)
+    seed = _seed(config)
     chunk_size = _int(config, "chunk_size", 65536, 1)
     variables = _soil_variables(config, soil)
     gtype, gear_vars = _gear_variables(config)
