@@ -43,12 +43,13 @@ def _solve(x, dtype):
 def fuzz():
     x = _random_inputs(N_FUZZ, 7)
     f32 = _solve(x, jnp.float32)
+    previous = jax.config.jax_enable_x64
     jax.config.update("jax_enable_x64", True)
     try:
         f64 = _solve(x, jnp.float64)
         f64 = jax.tree_util.tree_map(np.asarray, f64)
     finally:
-        jax.config.update("jax_enable_x64", False)
+        jax.config.update("jax_enable_x64", previous)
     return x, jax.tree_util.tree_map(np.asarray, f32), f64
 
 
@@ -81,6 +82,7 @@ def test_invalid_inputs_are_never_reported_converged():
     x["radius"] = np.where(spoil == 6, -x["radius"], x["radius"])
     x["slip"] = np.where(spoil == 7, rng.uniform(1.01, 3.0, n), x["slip"])
     op = _solve(x, jnp.float32)
+    assert op.sinkage.dtype == jnp.float32
     code = np.asarray(op.status)
     assert np.all(code == status.INVALID), status.count(code)
     assert np.all(np.isfinite(np.asarray(op.drawbar_pull)))
@@ -94,7 +96,8 @@ def test_statuses_say_why():
     buried = jt.steady_state(SOIL, WHEEL, 1e7, 0.2)
     assert status.describe(buried.status) == "buried"
     assert float(buried.sinkage) >= 0.98 * 0.4
-    tight = jt.steady_state(SOIL, WHEEL, 3e3, 0.2, rtol=1e-12)  # beyond float32
+    f32 = lambda t: jax.tree_util.tree_map(lambda v: jnp.asarray(v, jnp.float32), t)  # noqa: E731
+    tight = jt.steady_state(f32(SOIL), f32(WHEEL), f32(3e3), f32(0.2), rtol=1e-12)  # > float32
     assert status.describe(tight.status) == "precision limit"
     track = jt.Track(length=2.0, width=0.4)
     assert status.describe(jt.steady_state(SOIL, track, 1e9, 0.1).status) == "buried"

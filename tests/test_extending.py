@@ -82,9 +82,10 @@ def _scipy_wheel(soil, radius, width, load, slip):
 
 @pytest.fixture(scope="module")
 def x64():
+    previous = jax.config.jax_enable_x64
     jax.config.update("jax_enable_x64", True)
     yield
-    jax.config.update("jax_enable_x64", False)
+    jax.config.update("jax_enable_x64", previous)
 
 
 def test_rigid_wheel_matches_an_independent_scipy_computation(x64):
