@@ -4,7 +4,7 @@ A config is a JSON object; all values SI (angles in radians)::
 
     {
       "n_samples": 100000,            samples, > 0
-      "seed": 0,                      PRNG seed, >= 0
+      "seed": 0,                      PRNG seed, an integer in [0, 2**64 - 1]
       "chunk_size": 65536,            samples per compiled batch (memory bound), > 0
       "soil": {                       every Soil field: a number (fixed) or a distribution
         "c":     {"dist": "truncated_normal", "mean": 1000, "std": 300, "low": 0},

@@ -165,8 +165,9 @@ def _column_schema(spec: SweepSpec, fn, key, dists, chol, width: int) -> dict[st
         cols[k] = {"dtype": str(v.dtype), "shape": list(v.shape[1:]), "role": "input",
                    "description": spec.samples.variables[k].to_config()}
     for k, v in y.items():
-        if k in cols:
-            raise ValueError(f"model output {k!r} has the name of a sampled input")
+        if k in cols or k == store.META:
+            raise ValueError(f"model output {k!r} has the name of a sampled input or of "
+                             "the chunk files' identity record")
         cols[k] = {"dtype": str(v.dtype), "shape": list(v.shape[1:]), "role": "output",
                    "description": described.get(k, "")}
     return cols
@@ -212,7 +213,7 @@ def _plan(spec: SweepSpec, devices) -> _Plan:
     # multiple of the device count
     width = -(-min(cs, spec.n_samples) // ndev) * ndev
     fn = _chunk_function(spec.samples, spec.model, mesh)
-    key = jax.random.PRNGKey(spec.seed)
+    key = spec.key()
     dists = spec.samples.distributions()
     dtype = jnp.result_type(float)
     chol = jnp.asarray(spec.samples.cholesky(), dtype=dtype)
@@ -228,29 +229,68 @@ def _plan(spec: SweepSpec, devices) -> _Plan:
     return _Plan(spec, fn, key, dists, chol, width, manifest)
 
 
-def _completed(out_dir: str | None, manifest: dict, overwrite: bool, pidx: int) -> set[int]:
-    """Chunks of this sweep already on disk (resume); a different sweep's are refused, or
-    removed with ``overwrite``. Process 0 writes the manifest."""
-    done: set[int] = set()
-    if out_dir is None:
-        return done
-    if os.path.exists(os.path.join(out_dir, "manifest.json")):
-        old = store.read_manifest(out_dir)
-        if old.get("fingerprint") != manifest["fingerprint"]:
-            if not overwrite:
-                raise ValueError(
-                    f"{out_dir} holds the results of a different sweep (fingerprint "
-                    f"{old.get('fingerprint', '?')[:12]} != {manifest['fingerprint'][:12]}); "
-                    "use another directory or overwrite=True"
-                )
+def _read_old_manifest(out_dir: str, overwrite: bool, writable: bool, pidx: int) -> dict | None:
+    """The manifest on disk if it can be trusted; a corrupt one is moved aside (the chunks
+    carry their own identity), another format refused unless ``overwrite``."""
+    try:
+        return store.read_manifest(out_dir)
+    except FileNotFoundError:
+        return None
+    except store.ManifestError as exc:
+        if writable and pidx == 0:
+            store.quarantine(out_dir, os.path.join(out_dir, "manifest.json"), str(exc),
+                             then="written again")
+        return None
+    except ValueError as exc:
+        if not overwrite:
+            raise ValueError(f"{exc}; use another directory or overwrite=True") from None
+        return {"fingerprint": None, "format_version": None}
+
+
+def _resume(out_dir: str, manifest: dict, overwrite: bool, pidx: int, pcount: int,
+            writable: bool) -> set[int]:
+    """Chunks of this sweep already on disk, each checked (:func:`store.check_chunk`); a bad
+    one is quarantined (to be recomputed). A different sweep's results are refused, or removed
+    with ``overwrite``. Process 0 writes the manifest, only if it changed."""
+    fp = manifest["fingerprint"]
+    old = _read_old_manifest(out_dir, overwrite, writable, pidx)
+    if old is not None and (old["fingerprint"] != fp
+                            or old["format_version"] != store.FORMAT_VERSION):
+        if not overwrite:
+            what = ("a different sweep (fingerprint "
+                    f"{str(old['fingerprint'])[:12]} != {fp[:12]})"
+                    if old["fingerprint"] != fp else
+                    f"this sweep in format_version {old['format_version']} (no checksums; "
+                    "load_results reads it)")
+            raise ValueError(f"{out_dir} holds the results of {what}; use another directory "
+                             "or overwrite=True")
+        if pidx == 0:  # remove the other sweep's chunks, never this sweep's (other processes')
             for c in store.completed_chunks(out_dir):
-                os.unlink(store.chunk_path(out_dir, c))
-        else:
-            done = store.completed_chunks(out_dir)
-    if pidx == 0:
-        os.makedirs(os.path.join(out_dir, "chunks"), exist_ok=True)
-        store.write_manifest(out_dir, manifest)
+                if store.chunk_fingerprint(out_dir, c) != fp:
+                    os.unlink(store.chunk_path(out_dir, c))
+        old = None
+    if pidx == 0 and writable:
+        if old != store.with_checksum(manifest):
+            store.write_manifest(out_dir, manifest)
         store.remove_stale_temporaries(out_dir)
+    elif writable:
+        store.remove_stale_temporaries(out_dir, owns=lambda c: c % pcount == pidx,
+                                       manifest=False)
+    done: set[int] = set()
+    for c in sorted(store.completed_chunks(out_dir)):
+        if c % pcount != pidx:
+            continue
+        if c < manifest["n_chunks"]:
+            reason = store.check_chunk(out_dir, c, manifest)[1]
+        else:
+            reason = f"this sweep has only {manifest['n_chunks']} chunks"
+        if reason is None:
+            done.add(c)
+        elif writable:
+            store.quarantine(out_dir, store.chunk_path(out_dir, c), reason)
+        else:
+            raise PermissionError(f"{store.chunk_path(out_dir, c)}: {reason}; {out_dir} is "
+                                  "not writable, so it cannot be moved aside and recomputed")
     return done
 
 
@@ -263,7 +303,7 @@ def _run_chunks(plan: _Plan, todo: list[int], out_dir, prog, on_chunk) -> dict:
         cols = plan.columns(c, fut)
         n = len(cols["index"])
         if out_dir is not None:
-            store.write_chunk(out_dir, c, cols)
+            store.write_chunk(out_dir, c, cols, plan.manifest)
         else:
             memory[c] = cols
         prog.update(n, final=(c == todo[-1]))
@@ -306,18 +346,21 @@ def run_sweep(
 ) -> SweepResult:
     """Run a Monte-Carlo sweep chunk by chunk, sharded over devices, resumable on disk.
 
-    Sample ``k`` is drawn from ``fold_in(PRNGKey(seed), k)`` (see
-    :mod:`jaxterra.sweep.sampling`), so results do not depend on ``chunk_size``, on the devices
-    or on resumption. Each chunk of ``chunk_size`` samples is one compiled ``vmap`` call,
-    split evenly over ``devices`` with ``jax.shard_map`` on a one-axis ``Mesh`` (the chunk is
-    padded to a multiple of the device count; padded samples are computed and dropped).
+    Sample ``k`` is drawn from ``fold_in(spec.key(), k)`` (the key of the full 64-bit seed,
+    :meth:`SweepSpec.key`; see :mod:`jaxterra.sweep.sampling`), so results do not depend on
+    ``chunk_size``, on the devices or on resumption. Each chunk of ``chunk_size`` samples is
+    one compiled ``vmap`` call, split evenly over ``devices`` with ``jax.shard_map`` on a
+    one-axis ``Mesh`` (the chunk is padded to a multiple of the device count; padded samples
+    are computed and dropped).
 
     Parameters
     ----------
     spec : the sweep
     out_dir : results directory (see :mod:`jaxterra.sweep.store`); None keeps results in
-        memory only. If it holds a manifest of the same sweep, completed chunks are skipped
-        (resume); if it holds a different sweep, ``ValueError`` unless ``overwrite``
+        memory only. Resuming the same sweep, its chunks are checked and skipped; one that
+        fails is moved into ``OUT/quarantine/`` (a ``CorruptChunkWarning``) and recomputed;
+        another sweep's results: ``ValueError`` unless ``overwrite``. The run holds the
+        directory's lock; a finished sweep in a read-only directory is loaded unwritten
     devices : devices to shard each chunk over (default ``jax.local_devices()``); pass one
         device for an unsharded run
     progress : print progress lines to stderr
@@ -337,6 +380,12 @@ def run_sweep(
     -------
     :class:`SweepResult` (with several processes: the whole table once every process's chunks
     are on disk)
+
+    Raises
+    ------
+    :class:`~jaxterra.sweep.store.SweepLockedError` (an ``OSError``) naming the lock file and
+    its holder if another process writes to ``out_dir``; ``PermissionError`` if chunks remain
+    to compute in a read-only ``out_dir``; ``ValueError`` for another sweep's results.
     """
     pidx = jax.process_index() if process_index is None else int(process_index)
     pcount = jax.process_count() if process_count is None else int(process_count)
@@ -346,19 +395,32 @@ def run_sweep(
         raise ValueError("a sweep over several processes needs a shared out_dir")
     devices = list(jax.local_devices() if devices is None else devices)
     plan = _plan(spec, devices)
-    done = _completed(out_dir, plan.manifest, overwrite, pidx)
-    mine = [c for c in range(spec.n_chunks) if c % pcount == pidx]
-    todo = [c for c in mine if c not in done]
     prog = _Progress(progress, spec.n_chunks, spec.n_samples)
-    prog.start(len(done), sum(_chunk_len(spec, c) for c in done), len(todo))
-    memory = _run_chunks(plan, todo, out_dir, prog, on_chunk)
+    mine = [c for c in range(spec.n_chunks) if c % pcount == pidx]
     if out_dir is None:
-        cols = {k: np.concatenate([memory[c][k] for c in sorted(memory)], axis=0)
-                for k in plan.manifest["columns"]}
-        return SweepResult(cols, plan.manifest, None)
-    if pcount > 1:
-        _wait_for_all(out_dir, spec.n_chunks, wait_timeout)
-    return load_results(out_dir)
+        prog.start(0, 0, len(mine))
+        memory = _run_chunks(plan, mine, None, prog, on_chunk)
+        return SweepResult({k: np.concatenate([memory[c][k] for c in sorted(memory)])
+                            for k in plan.manifest["columns"]}, plan.manifest, None)
+    if not os.path.isdir(os.path.join(out_dir, "chunks")):
+        store.makedirs(os.path.join(out_dir, "chunks"))
+    with store.DirectoryLock(out_dir, pidx, pcount):
+        done = _resume(out_dir, plan.manifest, overwrite, pidx, pcount,
+                       store.is_writable(out_dir))
+        _run_rest(plan, [c for c in mine if c not in done], done, out_dir, prog, on_chunk)
+        if pcount > 1:
+            _wait_for_all(out_dir, spec.n_chunks, wait_timeout)
+        return load_results(out_dir)
+
+
+def _run_rest(plan: _Plan, todo: list[int], done: set[int], out_dir: str, prog, on_chunk):
+    """Run the chunks still to compute (refused in a read-only directory)."""
+    spec = plan.spec
+    if todo and not store.is_writable(out_dir):
+        raise PermissionError(f"{out_dir} is not writable and {len(todo)} of "
+                              f"{spec.n_chunks} chunks are still to compute")
+    prog.start(len(done), sum(_chunk_len(spec, c) for c in done), len(todo))
+    _run_chunks(plan, todo, out_dir, prog, on_chunk)
 
 
 def _chunk_len(spec: SweepSpec, c: int) -> int:

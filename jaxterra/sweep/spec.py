@@ -12,6 +12,7 @@ import hashlib
 import json
 from typing import Any
 
+import jax
 import jax.numpy as jnp
 import numpy as np
 
@@ -20,7 +21,7 @@ from .mobility import Mobility
 from .parse import spec_fields
 from .sampling import SampleSpec
 
-__all__ = ["SweepSpec"]
+__all__ = ["SweepSpec", "check_seed", "prng_key"]
 
 
 @dataclasses.dataclass(frozen=True)
@@ -36,7 +37,8 @@ class SweepSpec:
         exclude from summaries. A sweep on soils with other laws: ``Mobility(soil=template)``
         (the template's laws; their parameters sampled by dotted name, "pressure_sinkage.m")
     n_samples : number of samples, > 0
-    seed : seed of ``jax.random.PRNGKey`` [-], >= 0
+    seed : the PRNG seed [-], an integer in [0, 2**64 - 1], used at its full width
+        (:meth:`key`)
     chunk_size : samples per compiled batch, > 0; sets the memory bound (a chunk's inputs,
         intermediates and outputs live at once) and the granularity of resumption
     config : the JSON config this spec came from (recorded in the manifest), or None
@@ -52,10 +54,11 @@ class SweepSpec:
     def __post_init__(self) -> None:
         if self.model is None:
             object.__setattr__(self, "model", Mobility())
-        for name, lo in (("n_samples", 1), ("chunk_size", 1), ("seed", 0)):
+        for name, lo in (("n_samples", 1), ("chunk_size", 1)):
             v = getattr(self, name)
             if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < lo:
                 raise ValueError(f"SweepSpec.{name} = {v!r} must be an integer >= {lo}")
+        object.__setattr__(self, "seed", check_seed(self.seed, "SweepSpec.seed"))
         if self.n_samples >= 2**32:
             raise ValueError(f"SweepSpec.n_samples = {self.n_samples} must be < 2**32")
         if isinstance(self.model, Mobility):
@@ -96,6 +99,10 @@ class SweepSpec:
             raise ValueError(f"{path}: not valid JSON ({exc})") from None
         return cls.from_config(cfg, soil=soil)
 
+    def key(self):
+        """The PRNG key of :attr:`seed` (:func:`prng_key`)."""
+        return prng_key(self.seed)
+
     def fingerprint(self) -> str:
         """Hash of everything that determines the results (compared when resuming)."""
         return hashlib.sha256(json.dumps(self._identity(), sort_keys=True).encode()).hexdigest()
@@ -110,6 +117,37 @@ class SweepSpec:
             "n_samples": self.n_samples, "seed": self.seed, "chunk_size": self.chunk_size,
             "dtype": str(jnp.dtype(jnp.result_type(float))),
         }
+
+
+# ---------------------------------------------------------------------------- the seed
+SEED_MAX = 2**64 - 1
+
+
+def check_seed(seed, where: str = "seed") -> int:
+    """``seed`` as a Python int; ``ValueError`` naming ``where`` unless it is an integer in
+    [0, 2**64 - 1] (a bool, a float or a string is refused, not rounded)."""
+    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)):
+        raise ValueError(f"{where} = {seed!r} is not an integer; valid range [0, 2**64 - 1]")
+    if not 0 <= int(seed) <= SEED_MAX:
+        raise ValueError(f"{where} = {seed!r} is outside the valid range [0, 2**64 - 1]")
+    return int(seed)
+
+
+def prng_key(seed: int):
+    """The threefry key of a 64-bit seed: ``[seed >> 32, seed & 0xFFFFFFFF]`` (uint32).
+
+    It equals ``jax.random.PRNGKey(seed)`` for every seed below 2**32, and for every seed
+    with ``jax_enable_x64``; without x64, ``PRNGKey`` keeps only the low 32 bits, so that
+    seeds ``s`` and ``s + 2**32`` would give the same samples. With another default PRNG
+    implementation, seeds >= 2**32 are refused.
+    """
+    seed = check_seed(seed)
+    if seed < 2**32:
+        return jax.random.PRNGKey(seed)
+    if jax.config.jax_default_prng_impl != "threefry2x32":
+        raise ValueError(f"seed = {seed} >= 2**32 needs the threefry2x32 PRNG; the default is "
+                         f"{jax.config.jax_default_prng_impl}")
+    return jnp.asarray(np.array([seed >> 32, seed & 0xFFFFFFFF], dtype=np.uint32))
 
 
 # ---------------------------------------------------------------------------- the model
