@@ -21,8 +21,9 @@ or on the command line: ``jaxterra sweep sweep.json --out results/``.
 
 Reproducibility
 ---------------
-Sample k is drawn from ``jax.random.fold_in(PRNGKey(seed), k)``: the same whatever the chunk
-size, the number of devices or hosts, and whether the sweep was interrupted.
+Sample k is drawn from ``jax.random.fold_in(prng_key(seed), k)`` (the full 64-bit seed): the
+same whatever the chunk size, the number of devices or hosts, and whether the sweep was
+interrupted.
 
 Devices and hosts
 -----------------
@@ -90,8 +91,11 @@ from .spec import SweepSpec as SweepSpec
 from .stats import mean_interval as mean_interval
 from .stats import summarize as summarize
 from .stats import wilson_interval as wilson_interval
+from .store import CorruptChunkWarning as CorruptChunkWarning
+from .store import SweepLockedError as SweepLockedError
 
 __all__ = [
+    "CorruptChunkWarning", "SweepLockedError",
     "Distribution", "Fixed", "Normal", "LogNormal", "Uniform", "TruncatedNormal",
     "SampleSpec", "Mobility", "METRICS", "SweepSpec", "SweepResult", "Sensitivities",
     "run_sweep", "sensitivities", "load_results", "summarize", "mean_interval",

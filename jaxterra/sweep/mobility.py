@@ -57,7 +57,8 @@ import numpy as np
 from .. import status as _status
 from .._math import safe_div
 
-__all__ = ["Mobility", "METRICS", "SOIL_FIELDS", "GEARS", "LAW_DOMAINS", "law_inputs"]
+__all__ = ["Mobility", "METRICS", "SOIL_FIELDS", "GEARS", "LAW_DOMAINS", "law_inputs",
+           "side_slope_capacity"]
 
 #: fields of :class:`~jaxterra.Soil` that a sweep may sample
 SOIL_FIELDS = ("c", "phi", "k_c", "k_phi", "n", "K", "k_c_reece", "k_phi_reece",
@@ -378,3 +379,58 @@ def _template(soil):
         return float(arr)
 
     return jax.tree_util.tree_map(scalar, soil)
+
+
+def side_slope_capacity(soil, gear, load, slip, *, max_slip_angle, distribution=None,
+                        iterations: int = 5, **options):
+    """The steepest side slope alpha* [rad] a wheel holds at slip i while crabbing at most
+    ``max_slip_angle`` (lateral capacity).
+
+    On a side slope alpha, with the wheel heading along the contour, the weight W splits into
+    the load N = W cos(alpha) normal to the slope and W sin(alpha) down the slope along the
+    axle, which the soil's lateral force F_y (:func:`jaxterra.steady_state` with
+    ``slip_angle``) must carry: the wheel holds the slope at slip angle beta when
+    F_y(W cos alpha, i, beta) >= W sin alpha. F_y rises with beta, so the capacity is the root
+    of g(alpha) = F_y(W cos alpha*, i, beta_max) / W - sin alpha* = 0, found by ``iterations``
+    secant steps from alpha = 0 and the fixed-point guess arcsin(F_y(W) / W) (a static count:
+    it vmaps and differentiates).
+
+    Parameters
+    ----------
+    soil, gear : as for :func:`jaxterra.steady_state` (a wheel or tire)
+    load : W, the weight on the wheel [N]
+    slip : i [-]
+    max_slip_angle : beta_max [rad], in (0, pi/2)
+    distribution : the contact model (default: the gear's; a
+        :class:`jaxterra.contact.steering.Steering` sets the bulldozing parameters)
+    options : other keyword arguments of :func:`jaxterra.steady_state`
+
+    Returns
+    -------
+    alpha* [rad], in [0, pi/2] (pi/2 when F_y >= W even on a vertical wall)
+    """
+    from .._checks import check_range
+    from ..steady import steady_state
+
+    check_range("side_slope_capacity", "max_slip_angle", max_slip_angle, lo=0.0,
+                hi=math.pi / 2, lo_open=True, hi_open=True, unit="[rad]")
+    weight = jnp.asarray(load)
+
+    def gap(alpha):
+        op = steady_state(soil, gear, weight * jnp.cos(alpha), slip, slip_angle=max_slip_angle,
+                          distribution=distribution, **options)
+        return op.lateral_force / weight - jnp.sin(alpha)
+
+    a0 = jnp.zeros(jnp.shape(weight), dtype=jnp.result_type(weight, float))
+    g0 = gap(a0)
+    g0c = jnp.clip(g0, 0.0, 1.0 - 1e-9)
+    alpha = jnp.arctan2(g0c, jnp.sqrt(1.0 - g0c * g0c))  # the fixed-point guess arcsin(g0)
+    for _ in range(int(iterations)):
+        g = gap(alpha)
+        den = g - g0
+        ok = jnp.abs(den) > 1e-12
+        step = jnp.where(ok, g * (alpha - a0) / jnp.where(ok, den, 1.0), 0.0)
+        a0, g0 = alpha, g
+        alpha = jnp.clip(alpha - step, 0.0, 0.5 * math.pi - 1e-9)
+    return alpha
+

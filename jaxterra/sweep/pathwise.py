@@ -99,7 +99,7 @@ def sensitivities(
     n = spec.n_samples if n_samples is None else int(n_samples)
     cs = min(spec.chunk_size if chunk_size is None else int(chunk_size), n)
     samples, model = spec.samples, spec.model
-    key = jax.random.PRNGKey(spec.seed)
+    key = spec.key()
     dists = samples.distributions()
     dtype = jnp.result_type(float)
     chol = jnp.asarray(samples.cholesky(), dtype=dtype)

@@ -2,7 +2,7 @@
 
 Sample ``k`` of a sweep is a pure function of the seed and of ``k`` alone:
 
-1. ``key_k = jax.random.fold_in(jax.random.PRNGKey(seed), k)``
+1. ``key_k = jax.random.fold_in(prng_key(seed), k)`` (:func:`prng_key`: the full 64-bit seed)
 2. ``eps = jax.random.normal(key_k, (d,))``, one standard normal per random variable
    (variables with a :class:`~jaxterra.sweep.Fixed` distribution take none);
 3. ``z = L eps`` with ``L`` the Cholesky factor of the correlation matrix R of the latent
@@ -128,7 +128,7 @@ class SampleSpec:
 
         Parameters
         ----------
-        key : ``jax.random.PRNGKey(seed)``
+        key : ``prng_key(seed)``
         index : global sample index (int32/uint32 scalar, may be traced)
         distributions : the distributions to use (default: this spec's; pass traced ones to
             differentiate)
@@ -166,7 +166,38 @@ class SampleSpec:
 
     def sample(self, seed: int, indices) -> dict[str, np.ndarray]:
         """Samples ``indices`` (concrete) as NumPy columns; for inspection and tests."""
-        key = jax.random.PRNGKey(seed)
+        key = prng_key(seed)
         idx = jnp.asarray(np.asarray(indices), dtype=jnp.uint32)
         out = jax.jit(jax.vmap(lambda i: self.sample_one(key, i)))(idx)
         return {k: np.asarray(v) for k, v in out.items()}
+
+
+# ---------------------------------------------------------------------------- the seed
+SEED_MAX = 2**64 - 1
+
+
+def check_seed(seed, where: str = "seed") -> int:
+    """``seed`` as a Python int; ``ValueError`` naming ``where`` unless it is an integer in
+    [0, 2**64 - 1] (a bool, a float or a string is refused, not rounded)."""
+    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)):
+        raise ValueError(f"{where} = {seed!r} is not an integer; valid range [0, 2**64 - 1]")
+    if not 0 <= int(seed) <= SEED_MAX:
+        raise ValueError(f"{where} = {seed!r} is outside the valid range [0, 2**64 - 1]")
+    return int(seed)
+
+
+def prng_key(seed: int):
+    """The threefry key of a 64-bit seed: ``[seed >> 32, seed & 0xFFFFFFFF]`` (uint32).
+
+    It equals ``jax.random.PRNGKey(seed)`` for every seed below 2**32, and for every seed
+    with ``jax_enable_x64``; without x64, ``PRNGKey`` keeps only the low 32 bits, so that
+    seeds ``s`` and ``s + 2**32`` would give the same samples. With another default PRNG
+    implementation, seeds >= 2**32 are refused.
+    """
+    seed = check_seed(seed)
+    if seed < 2**32:
+        return jax.random.PRNGKey(seed)
+    if jax.config.jax_default_prng_impl != "threefry2x32":
+        raise ValueError(f"seed = {seed} >= 2**32 needs the threefry2x32 PRNG; the default is "
+                         f"{jax.config.jax_default_prng_impl}")
+    return jnp.asarray(np.array([seed >> 32, seed & 0xFFFFFFFF], dtype=np.uint32))

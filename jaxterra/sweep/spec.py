@@ -12,14 +12,13 @@ import hashlib
 import json
 from typing import Any
 
-import jax
 import jax.numpy as jnp
 import numpy as np
 
 from .. import status as _status
 from .mobility import Mobility
 from .parse import spec_fields
-from .sampling import SampleSpec
+from .sampling import SEED_MAX, SampleSpec, check_seed, prng_key  # noqa: F401
 
 __all__ = ["SweepSpec", "check_seed", "prng_key"]
 
@@ -119,35 +118,8 @@ class SweepSpec:
         }
 
 
-# ---------------------------------------------------------------------------- the seed
-SEED_MAX = 2**64 - 1
+# the seed: check_seed and prng_key live in sampling.py (re-exported here)
 
-
-def check_seed(seed, where: str = "seed") -> int:
-    """``seed`` as a Python int; ``ValueError`` naming ``where`` unless it is an integer in
-    [0, 2**64 - 1] (a bool, a float or a string is refused, not rounded)."""
-    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)):
-        raise ValueError(f"{where} = {seed!r} is not an integer; valid range [0, 2**64 - 1]")
-    if not 0 <= int(seed) <= SEED_MAX:
-        raise ValueError(f"{where} = {seed!r} is outside the valid range [0, 2**64 - 1]")
-    return int(seed)
-
-
-def prng_key(seed: int):
-    """The threefry key of a 64-bit seed: ``[seed >> 32, seed & 0xFFFFFFFF]`` (uint32).
-
-    It equals ``jax.random.PRNGKey(seed)`` for every seed below 2**32, and for every seed
-    with ``jax_enable_x64``; without x64, ``PRNGKey`` keeps only the low 32 bits, so that
-    seeds ``s`` and ``s + 2**32`` would give the same samples. With another default PRNG
-    implementation, seeds >= 2**32 are refused.
-    """
-    seed = check_seed(seed)
-    if seed < 2**32:
-        return jax.random.PRNGKey(seed)
-    if jax.config.jax_default_prng_impl != "threefry2x32":
-        raise ValueError(f"seed = {seed} >= 2**32 needs the threefry2x32 PRNG; the default is "
-                         f"{jax.config.jax_default_prng_impl}")
-    return jnp.asarray(np.array([seed >> 32, seed & 0xFFFFFFFF], dtype=np.uint32))
 
 
 # ---------------------------------------------------------------------------- the model
