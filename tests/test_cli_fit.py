@@ -43,8 +43,32 @@ def test_fit_csv_recovers_phi_and_writes_json(measured, tmp_path):
     assert "fit status: converged" in r.stdout and "phi" in r.stdout
     res = json.loads(out.read_text())
     assert res["parameters"]["phi"]["value"] == pytest.approx(0.55, rel=1e-4)
-    assert res["r_squared"]["drawbar_pull"] > 0.9999
+    assert res["r_squared_-"]["drawbar_pull"] > 0.9999
     assert plot.stat().st_size > 1000
+
+
+def test_fit_with_its_defaults_reads_back_a_curve_table(tmp_path):
+    # `jaxterra curve` writes a soil the default start is not (c, phi, K changed); `jaxterra
+    # fit FILE --wheel R B`, nothing else, must find them again from that table as written
+    # (headers with units, a status column, the load as vertical_force)
+    truth = {"c": 8000.0, "phi_deg": 30.0, "K": 0.02}
+    curve = subprocess.run(
+        [sys.executable, "-m", "jaxterra", "curve", "--soil", "yolo_loam_dry_tilled",
+         "--c", "8000", "--phi-deg", "30", "--K", "0.02", "--radius", "0.3", "--width", "0.15",
+         "--load", "1500", "--slip-min", "0.05", "--slip-max", "0.6", "--slip-steps", "6",
+         "--quiet", "--out", "curve.csv"], cwd=tmp_path, capture_output=True, text=True,
+        timeout=300)
+    assert curve.returncode == 0, curve.stderr
+    r = _run("curve.csv", "--wheel", "0.3", "0.15", "--json-out", "fit.json", cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+    assert "Traceback" not in r.stderr and "fit status: converged" in r.stdout
+    res = json.loads((tmp_path / "fit.json").read_text())
+    p = res["parameters"]
+    assert set(p) == {"c", "phi", "K"}  # the default free parameters
+    assert p["c"]["value"] == pytest.approx(truth["c"], rel=1e-3)
+    assert p["phi"]["deg"]["value"] == pytest.approx(truth["phi_deg"], rel=1e-4)
+    assert p["K"]["value"] == pytest.approx(truth["K"], rel=1e-3)
+    assert res["gear"]["radius_m"] == 0.3 and res["gear"]["width_m"] == 0.15
 
 
 def test_malformed_csv_exits_non_zero_naming_line_and_column(tmp_path):

@@ -25,7 +25,8 @@ import math
 
 import jax.numpy as jnp
 
-__all__ = ["Bound", "DEFAULT_BOUNDS", "LAW_FIELDS", "bound_for", "law_parameter"]
+__all__ = ["Bound", "DEFAULT_BOUNDS", "LAW_FIELDS", "bound_for", "law_parameter",
+           "typical_scale", "TYPICAL_SCALES"]
 
 #: fields of :class:`jaxterra.Soil` that hold law objects (whose own fields are parameters)
 LAW_FIELDS = ("pressure_sinkage", "shear")
@@ -97,8 +98,9 @@ class Bound:
         if k == "logistic":
             return jnp.abs(u) > tol
         if k in ("log", "neglog"):
-            # onto the bound, or away to infinity (10^6 times its start's distance)
-            return (u < u_start - tol) | (u > u_start + 2.0 * tol)
+            # onto the bound, or away to infinity (10^6 times its start's distance), or at
+            # the clip of the map (x - lo = exp(-200): no gradient left)
+            return (u < u_start - tol) | (u > u_start + 2.0 * tol) | (jnp.abs(u) >= 199.0)
         return jnp.zeros(jnp.shape(u), bool)
 
     def describe(self) -> str:
@@ -122,6 +124,7 @@ DEFAULT_BOUNDS: dict[str, Bound] = {
     # parameters of the built-in laws (jaxterra.laws)
     "pressure_sinkage.n1": Bound(None, None, 0.1),   # Ding: n(i) = n + n1 |i|
     "pressure_sinkage.a": Bound(-1.0, None),         # SlipSinkageRatio: K_s = 1 + a |i| > 0
+    "pressure_sinkage.slip_scale": Bound(0.01, 1.0),  # SaturatingSlipSinkage: i_s in (0.01, 1)
     "shear.residual_ratio": Bound(0.0, 1.0),         # WongHump: K_r in (0, 1]
 }
 
@@ -145,3 +148,15 @@ def bound_for(name: str, bounds=None) -> Bound:
         return b if isinstance(b, Bound) else Bound(*b)
     key = law_parameter(name)
     return DEFAULT_BOUNDS.get(key or name.split(".")[-1], Bound(None, None))
+
+
+#: typical magnitude of a parameter (SI) by the last component of its name: a start on a
+#: one-sided bound is moved this far inside it (:func:`jaxterra.fit.problem.inside_bounds`)
+TYPICAL_SCALES = {"c": 1e3, "k_c": 1e4, "k_phi": 1e6, "K": 1e-2, "k_unload": 1e7}
+
+
+def typical_scale(name: str, bound: Bound | None = None) -> float:
+    """Typical magnitude of parameter ``name`` [its unit]: :data:`TYPICAL_SCALES`, else the
+    bound's ``scale`` (1 by default)."""
+    key = law_parameter(name) or name.split(".")[-1]
+    return float(TYPICAL_SCALES.get(key, 1.0 if bound is None else bound.scale))

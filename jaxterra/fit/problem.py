@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import dataclasses
 import functools
+import math
 from collections.abc import Callable
 from typing import Any, NamedTuple
 
@@ -27,7 +28,7 @@ import numpy as np
 
 from ..soil import Soil
 from ._data import QUANTITIES, MeasuredTest
-from ._transforms import bound_for
+from ._transforms import bound_for, typical_scale
 
 __all__ = ["Prediction", "SteadyModel", "steady_model", "residual_function", "get_leaf",
            "set_leaf", "SOIL_PARAMETERS"]
@@ -37,12 +38,15 @@ SOIL_PARAMETERS = ("c", "phi", "k_c", "k_phi", "n", "K")
 
 
 class Prediction(NamedTuple):
-    """Model output for one test: arrays over its slips (S,)."""
+    """Model output for one test: arrays over its slips (S,). ``lateral_force`` [N] is None
+    (absent) for a model that does not predict it; fitting a measured lateral force with such
+    a model is refused."""
 
     drawbar_pull: Any
     sinkage: Any
     torque: Any
     status: Any = 0
+    lateral_force: Any = None
 
 
 @dataclasses.dataclass(frozen=True, eq=False)
@@ -50,7 +54,10 @@ class SteadyModel:
     """The default model: :func:`jaxterra.steady_state` of the test's running gear at its load
     and slips. ``params`` is a :class:`Soil`, or a dict with key ``"soil"`` and optionally
     ``"distribution"`` (fitted leaves of a stress-distribution pytree); ``options`` are passed
-    on to ``steady_state`` (e.g. ``distribution=``, ``rule=``)."""
+    on to ``steady_state`` (e.g. ``distribution=``, ``rule=``). A test's ``slip_angle`` is
+    passed as ``slip_angle=`` only when it is given (a straight-running test calls
+    ``steady_state`` exactly as before); the lateral force is read from the operating point's
+    ``lateral_force`` where it has one."""
 
     options: tuple = ()
 
@@ -63,8 +70,11 @@ class SteadyModel:
                 kw["distribution"] = params["distribution"]
         else:
             soil = params
+        if getattr(test, "slip_angle", None) is not None:
+            kw["slip_angle"] = test.slip_angle
         op = steady_state(soil, test.gear, test.load, test.slip, **kw)
-        return Prediction(op.drawbar_pull, op.sinkage, op.torque, op.status)
+        return Prediction(op.drawbar_pull, op.sinkage, op.torque, op.status,
+                          getattr(op, "lateral_force", None))
 
 
 @functools.cache
@@ -134,6 +144,15 @@ class _Problem:
     quantities: tuple
     weights: tuple
     jacobian: str = "fwd"
+    #: Gaussian priors ((index of the parameter, mean, sd, weight), ...): residual rows
+    #: weight (x_k - mean) / sd appended after the data (weight: the data's noise level)
+    priors: tuple = ()
+    #: "readings" (independent readings) or "trials" (cluster-robust by trial id)
+    intervals: str = "readings"
+
+    def prior_residuals(self, u):
+        x = self.to_x(u) if self.priors else None
+        return [w * (x[..., k] - m) / sd for k, m, sd, w in self.priors]
 
     def build(self, u, base):
         obj = base
@@ -157,7 +176,7 @@ def _scale(test, q):
 
     def per_test(x):  # (G,) -> (G, 1)
         return jnp.reshape(x, jnp.shape(x) + (1,) * (len(shape) - jnp.ndim(x)))
-    if q == "drawbar_pull":
+    if q in ("drawbar_pull", "lateral_force"):
         return test.load
     if q == "sinkage":
         return jnp.broadcast_to(per_test(test.sinkage_scale), shape)
@@ -169,7 +188,7 @@ def _group(tests, axis):
     tests, 1 for batched ones), so the model is traced once per group."""
     groups: dict = {}
     for t in tests:
-        t = t.replace(name="")
+        t = t.unlabelled()
         key = (jax.tree_util.tree_structure(t), np.shape(t.slip)[axis])
         groups.setdefault(key, []).append(t)
     return tuple(jax.tree_util.tree_map(lambda *xs: jnp.stack([jnp.asarray(x) for x in xs],
@@ -177,22 +196,32 @@ def _group(tests, axis):
                  for g in groups.values())
 
 
-def _call_model(model, obj, test):
+def _call_model(model, obj, test, quantities=()):
     pred = model(obj, test)
     shape = jnp.shape(test.slip)
+    lat = getattr(pred, "lateral_force", None)
+    if lat is None:
+        if "lateral_force" in quantities:
+            raise ValueError("fit: the model predicts no lateral_force (Prediction."
+                             "lateral_force is None); leave it out of quantities= or use a "
+                             "model that predicts it")
+        lat = jnp.nan
     return Prediction(*(jnp.broadcast_to(jnp.asarray(x), shape) for x in pred[:3]),
-                      status=jnp.broadcast_to(jnp.asarray(pred.status, jnp.int32), shape))
+                      status=jnp.broadcast_to(jnp.asarray(pred.status, jnp.int32), shape),
+                      lateral_force=jnp.broadcast_to(jnp.asarray(lat), shape))
 
 
 def _parts(problem, u, tests, base):
-    """Per-quantity lists of (scaled residual, scaled measurement, mask, R^2 factor) and model
-    statuses; ``u = None``: no model evaluation (the residual slot holds the measurement)."""
+    """Per-quantity lists of (scaled residual, scaled measurement, mask, R^2 factor, trial id)
+    and model statuses; ``u = None``: no model evaluation (the residual slot holds the
+    measurement). Trial ids are NaN for readings without one."""
     obj = problem.build(u, base) if u is not None else None
     out = {q: [] for q in problem.quantities}
     statuses = []
     for t in tests:  # groups of tests with a leading axis (one model trace per group)
         if obj is not None:
-            pred = jax.vmap(_call_model, in_axes=(None, None, 0))(problem.model, obj, t)
+            pred = jax.vmap(_call_model, in_axes=(None, None, 0, None))(
+                problem.model, obj, t, problem.quantities)
             statuses.append(pred.status)
         for q, w in zip(problem.quantities, problem.weights):
             meas = getattr(t, q)
@@ -203,14 +232,17 @@ def _parts(problem, u, tests, base):
             # R^2 factor: sinkage in metres (a per-test scale would hide the between-test
             # variation); DP/W and T/(W r) as scaled
             f = s if q == "sinkage" else jnp.ones_like(s)
+            trial = (jnp.full(jnp.shape(ms), jnp.nan, ms.dtype) if t.trial is None
+                     else jnp.broadcast_to(t.trial, jnp.shape(ms)))
             out[q].append(((w * (pq - ms) / s).ravel(), (ms / s).ravel(), mask.ravel(),
-                           f.ravel()))
+                           f.ravel(), trial.ravel()))
     return out, statuses
 
 
 def _residuals(problem, u, tests, base, with_failures=False):
     out, statuses = _parts(problem, u, tests, base)
-    r = jnp.concatenate([p[0] for q in problem.quantities for p in out[q]])
+    r = jnp.concatenate([p[0] for q in problem.quantities for p in out[q]]
+                        + [jnp.reshape(v, (1,)) for v in problem.prior_residuals(u)])
     if not with_failures:
         return r
     failures = sum(jnp.sum(st != 0) for st in statuses)
@@ -289,7 +321,39 @@ def _weights(weights, quantities) -> tuple:
     return tuple(float(weights.get(q, 1.0)) for q in quantities)
 
 
-def _setup(tests, free, start, model, bounds, weights, quantities, batched=False):
+def _priors(priors, free, bnds, noise) -> tuple:
+    """((index, mean, sd, weight), ...) of Gaussian priors ``{name: (mean, sd)}`` on free
+    parameters (physical units), weight = the data's noise level ``noise`` [scaled units]."""
+    out = []
+    for name, ms in dict(priors or {}).items():
+        if name not in free:
+            raise ValueError(f"fit: priors: {name!r} is not a free parameter (free = {free})")
+        try:
+            mean, sd = (float(v) for v in ms)
+        except (TypeError, ValueError):
+            raise ValueError(f"fit: priors[{name!r}] = {ms!r}: expected (mean, sd) in the "
+                             "parameter's units") from None
+        if not (math.isfinite(mean) and sd > 0 and math.isfinite(sd)):
+            raise ValueError(f"fit: priors[{name!r}] = ({mean!r}, {sd!r}): the mean must be "
+                             "finite and the sd > 0")
+        out.append((free.index(name), mean, sd, float(noise)))
+    return tuple(out)
+
+
+def _interval_method(intervals, tests) -> str:
+    """"readings" or "trials": "auto" is "trials" where any test carries trial ids."""
+    if intervals == "auto":
+        return "trials" if any(t.trial is not None for t in tests) else "readings"
+    if intervals not in ("readings", "trials"):
+        raise ValueError(f"fit: intervals = {intervals!r}; expected 'auto', 'readings' or "
+                         "'trials'")
+    if intervals == "trials" and not any(t.trial is not None for t in tests):
+        raise ValueError("fit: intervals = 'trials' needs trial ids (MeasuredTest.trial)")
+    return intervals
+
+
+def _setup(tests, free, start, model, bounds, weights, quantities, batched=False, priors=None,
+           noise=1.0, intervals="auto"):
     """``(problem, grouped tests, base, bounds)`` of a fit, every argument checked."""
     tests = _as_tests(tests)
     free = _free_names(free)
@@ -304,16 +368,20 @@ def _setup(tests, free, start, model, bounds, weights, quantities, batched=False
     if isinstance(model, tuple):  # (model, "rev")
         model, jac = model
     problem = _Problem(names=free, bounds=bnds, model=model, quantities=quantities, weights=w,
-                       jacobian=jac)
+                       jacobian=jac, priors=_priors(priors, free, bnds, noise),
+                       intervals=_interval_method(intervals, tests))
     return problem, _group(tests, 1 if batched else 0), base, bnds
 
 
 def _start_points(problem, base, starts, n_starts, key, spread):
     """Starting points in u: the start itself, then ``starts`` (objects or catalogue names),
-    then random draws around the start (normal in u with std ``spread``)."""
+    then random draws around the start (normal in u with std ``spread``). A start on a
+    one-sided bound (c = 0 for c > 0) is moved to one typical scale inside it, where the
+    log map can move it (:func:`inside_bounds`)."""
     def u_of(obj):
-        return problem.to_u(jnp.stack([jnp.asarray(get_leaf(obj, n), jnp.result_type(float))
-                                       for n in problem.names], -1))
+        x = jnp.stack([jnp.asarray(get_leaf(obj, n), jnp.result_type(float))
+                       for n in problem.names], -1)
+        return problem.to_u(inside_bounds(problem, x)[0])
     us = [u_of(base)]
     for s in starts or ():
         us.append(jnp.broadcast_to(u_of(_as_obj(s)), us[0].shape))
@@ -324,3 +392,26 @@ def _start_points(problem, base, starts, n_starts, key, spread):
         noise = spread * jax.random.normal(key, u0.shape[:-2] + (extra, u0.shape[-1]), u0.dtype)
         u0 = jnp.concatenate([u0, u0[..., :1, :] + noise], -2)
     return u0
+
+
+def inside_bounds(problem, x):
+    """``(x', moved)``: starting values with each one on (or beyond) a one-sided bound moved one
+    typical scale inside it (:func:`jaxterra.fit._transforms.typical_scale`); ``moved`` names
+    the parameters moved (concrete starts only). The log map x = lo + exp(u) cannot leave a
+    start at lo: it would sit at exp(-200) with a zero gradient."""
+    cols, moved = [], []
+    for k, (name, b) in enumerate(zip(problem.names, problem.bounds)):
+        xk = x[..., k]
+        if b.kind in ("log", "neglog"):
+            edge = b.lo if b.kind == "log" else b.hi
+            sign = 1.0 if b.kind == "log" else -1.0
+            scale = typical_scale(name, b)
+            on = sign * (xk - edge) <= 1e-9 * scale
+            try:
+                if bool(np.any(np.asarray(on))):
+                    moved.append(name)
+            except jax.errors.ConcretizationTypeError:  # pragma: no cover - traced start
+                pass
+            xk = jnp.where(on, edge + sign * scale, xk)
+        cols.append(xk)
+    return jnp.stack(cols, -1), tuple(moved)

@@ -1,15 +1,11 @@
-"""The result of a fit: :class:`FitResult`, its uncertainty, identifiability notes and report.
+"""The result of a fit: :class:`FitResult`, its identifiability notes, plausibility and report.
 
-Uncertainty from the Gauss-Newton approximation at the optimum [1]: Cov(u) = s^2 (J^T J)^-1
-with s^2 = 2 cost / (m - p), carried to physical units by the delta method
-Cov(x) = D Cov(u) D, D = diag(dx/du); 95 % intervals are u +- 1.96 se(u) mapped through x(u)
-(so they respect the bounds). Identifiability: the condition number of the column-scaled
-J^T J and its near-null eigenvectors, named in parameters.
-
-References
-----------
-.. [1] Bates, D. M. and Watts, D. G. (1988). Nonlinear Regression Analysis and Its
-       Applications. Wiley, section 2.3.
+Uncertainty (computed in :mod:`jaxterra.fit._uncertainty`): the Gauss-Newton covariance of
+independent readings, or, where the tests carry trial ids, the cluster-robust covariance from
+the scatter between trials; 95 % intervals mapped through x(u) (so they respect the bounds).
+Identifiability: the condition number of the column-scaled J^T J and its near-null
+eigenvectors, named in parameters. Plausibility (:mod:`jaxterra.fit.plausibility`): whether
+the fit describes the data and whether the soil it found exists.
 """
 
 from __future__ import annotations
@@ -19,18 +15,16 @@ import math
 from typing import Any
 
 import jax
-import jax.numpy as jnp
 import numpy as np
 
-from ..status import describe
+from ..status import CONVERGED, describe
 from ._transforms import law_parameter
-from .problem import _parts
+from ._uncertainty import _Z95
+from ._uncertainty import _finalize as _finalize  # noqa: F401  (used by the solvers)
 
 __all__ = ["FitResult"]
 
 _UNITS = {"c": "Pa", "phi": "rad", "k_c": "N/m^(n+1)", "k_phi": "N/m^(n+2)", "n": "-", "K": "m"}
-
-_Z95 = 1.959963984540054
 
 
 def _unit(name: str) -> str:
@@ -68,7 +62,15 @@ class FitResult:
     model_failures : number of model evaluations at the optimum whose status is not 0
     best_start : index of the starting point that gave the optimum
     start_values : that starting point in physical units (p,)
+    n_trials : number of trials G whose scatter gave the intervals (0: independent readings)
+    quantile : the interval's multiplier of se(u): 1.96, or t_(0.975, G-1) between trials
     names, quantities, bounds : static description of the fit
+    model : the model the fit used (static; ``plot_fit`` redraws with it)
+    intervals : "readings" or "trials" (static): how the uncertainty was estimated
+    soil_type : the soil type declared for the plausibility report ("" if none; static)
+    notes : what the fit changed or noticed before it ran (static), e.g. a start moved off a
+        bound
+    priors : the Gaussian priors of the fit, ``((index, mean, sd, weight), ...)`` (static)
     """
 
     params: Any
@@ -90,9 +92,16 @@ class FitResult:
     model_failures: Any
     best_start: Any
     start_values: Any
+    n_trials: Any = 0
+    quantile: Any = _Z95
     names: tuple = dataclasses.field(default=(), metadata=dict(static=True))
     quantities: tuple = dataclasses.field(default=(), metadata=dict(static=True))
     bounds: tuple = dataclasses.field(default=(), metadata=dict(static=True))
+    model: Any = dataclasses.field(default=None, metadata=dict(static=True))
+    intervals: str = dataclasses.field(default="readings", metadata=dict(static=True))
+    soil_type: str = dataclasses.field(default="", metadata=dict(static=True))
+    notes: tuple = dataclasses.field(default=(), metadata=dict(static=True))
+    priors: tuple = dataclasses.field(default=(), metadata=dict(static=True))
 
     # -- access
     @property
@@ -122,6 +131,24 @@ class FitResult:
     @property
     def status_text(self):
         return describe(self.status)
+
+    @property
+    def converged(self):
+        """True where the optimiser stopped at a stationary point (says nothing about whether
+        the model describes the data: see :meth:`plausibility`)."""
+        return np.asarray(self.status) == CONVERGED
+
+    def plausibility(self, soil_type: str | None = None, **thresholds) -> list[str]:
+        """Notes on whether the fit describes the data and whether its soil exists (empty:
+        nothing implausible found); see :func:`jaxterra.fit.plausibility.plausibility`."""
+        from .plausibility import plausibility
+        return plausibility(self, self.soil_type if soil_type is None else soil_type,
+                            **thresholds)
+
+    def describes_data(self, **thresholds) -> bool:
+        """True when no fitted quantity has a low R^2 and the model ran at every point."""
+        from .plausibility import fit_quality_notes
+        return not fit_quality_notes(self, **thresholds)
 
     # -- reports
     def identifiability(self, corr_threshold: float = 0.99, eig_threshold: float = 1e-6,
@@ -193,9 +220,31 @@ class FitResult:
         lines.append(f"condition number of scaled J^T J: {float(self.condition_number):.3g}")
         if int(self.model_failures):
             lines.append(f"model status not converged at {int(self.model_failures)} points")
+        lines.append(self._interval_line())
+        for n in self.notes:
+            lines.append("note: " + n)
         for n in self.identifiability():
             lines.append("identifiability: " + n)
+        lines += self._plausibility_lines()
         return "\n".join(lines)
+
+    def _interval_line(self) -> str:
+        if int(self.n_trials):
+            return (f"intervals: from the scatter between {int(self.n_trials)} trials "
+                    f"(cluster-robust, t quantile {float(self.quantile):.3g})")
+        if self.intervals == "trials":
+            return ("intervals: too few trials for the scatter between them; from the "
+                    "readings as if independent (too narrow where trials differ)")
+        return "intervals: from the readings, taken as independent"
+
+    def _plausibility_lines(self) -> list[str]:
+        from .plausibility import fit_quality_notes, plausibility
+        quality = fit_quality_notes(self)
+        verdict = "no" if quality else "yes"
+        conv = "converged" if bool(self.converged) else "did not converge"
+        lines = [f"optimiser: {conv}; describes the data: {verdict}"]
+        lines += ["plausibility: " + n for n in plausibility(self, self.soil_type)]
+        return lines
 
     def __repr__(self) -> str:
         if self.batch_shape:
@@ -245,101 +294,3 @@ def _null_directions(names, active, lam, vec, threshold, max_terms, covered, kin
                      f"determined by the data (eigenvalue ratio {lam[k] / lam_max:.1e}); "
                      f"{', '.join(names[i] for i in big)} are not separately identifiable")
     return notes
-
-
-# ----------------------------------------------------------------------------- finalize
-def _finalize(problem, u, r, J, failures, u_start, tests, base):
-    """Everything of a FitResult that is computed in JAX (vmappable), from the residuals r and
-    Jacobian J at the optimum u (no model evaluation)."""
-    out, _ = _parts(problem, None, tests, base)
-    masks = jnp.concatenate([p[2] for q in problem.quantities for p in out[q]])
-    cost = 0.5 * jnp.sum(r * r)
-    m_eff = jnp.sum(masks)
-    r2 = _r_squared(problem, r, out)
-    fields = _uncertainty(problem, u, J, cost, m_eff, u_start)
-    return dict(params=problem.build(u, base), residuals=r, cost=cost, r_squared=r2,
-                n_points=m_eff, model_failures=failures, **fields)
-
-
-def _r_squared(problem, r, out):
-    """R^2 per quantity from the residuals r split in the order of ``_residuals``."""
-    pos = 0
-    for q in problem.quantities:
-        new = []
-        for (_, y, m, f) in out[q]:
-            new.append((r[pos:pos + y.size], y, m, f))
-            pos += y.size
-        out[q] = new
-    r2 = []
-    for q in problem.quantities:
-        ff = jnp.concatenate([p[3] for p in out[q]])
-        rr = jnp.concatenate([p[0] for p in out[q]]) * ff
-        yy = jnp.concatenate([p[1] for p in out[q]]) * ff
-        mm = jnp.concatenate([p[2] for p in out[q]])
-        w = problem.weights[problem.quantities.index(q)]
-        nq = jnp.maximum(jnp.sum(mm), 1)
-        mean = jnp.sum(jnp.where(mm, yy, 0.0)) / nq
-        ss_tot = jnp.sum(jnp.where(mm, (yy - mean) ** 2, 0.0))
-        ss_res = jnp.sum(jnp.where(mm, (rr / w) ** 2, 0.0))
-        r2.append(1.0 - ss_res / jnp.where(ss_tot > 0, ss_tot, jnp.nan))
-    return jnp.stack(r2)
-
-
-def _scaled_eigen(problem, u, J, u_start):
-    """Eigen-decomposition of the column-scaled J^T J over the parameters not at a bound."""
-    p = u.shape[-1]
-    at_bound = jnp.stack([b.at_bound(u[k], u_start[k]) for k, b in enumerate(problem.bounds)])
-    active = ~at_bound
-    Ja = J * active[None, :]
-    cn = jnp.sqrt(jnp.sum(Ja**2, 0))
-    cn_safe = jnp.where(cn > 0, cn, 1.0)
-    Js = Ja / cn_safe
-    eye = jnp.eye(p, dtype=u.dtype)
-    both = active[:, None] & active[None, :]
-    As = jnp.where(both, Js.T @ Js, 0.0) + jnp.where(active, 0.0, 1.0) * eye
-    lam, V = jnp.linalg.eigh(As)
-    lam = jnp.maximum(lam, 0.0)
-    return at_bound, active, both, cn, cn_safe, lam, V
-
-
-def _uncertainty(problem, u, J, cost, m_eff, u_start):
-    """Standard errors, intervals, correlations and conditioning (module docstring)."""
-    at_bound, active, both, cn, cn_safe, lam, V = _scaled_eigen(problem, u, J, u_start)
-    w_act = jnp.sum(V**2 * active[:, None], 0) > 0.5
-    lam_max = jnp.max(jnp.where(w_act, lam, 0.0))
-    lam_min = jnp.min(jnp.where(w_act, lam, jnp.inf))
-    cond = lam_max / jnp.maximum(lam_min, lam_max * jnp.finfo(u.dtype).eps)
-    rcond = 1e3 * jnp.finfo(u.dtype).eps
-    null = w_act & (lam <= rcond * lam_max)
-    inv_lam = 1.0 / jnp.maximum(lam, rcond * lam_max + 1e-300)
-    As_inv = (V * inv_lam) @ V.T
-    dof = jnp.maximum(m_eff - jnp.sum(active), 1)
-    s2 = 2.0 * cost / dof
-    Cu = s2 * As_inv / jnp.outer(cn_safe, cn_safe)
-    in_null = jnp.any((jnp.abs(V) > 0.1) & null[None, :], axis=1) | (cn <= 0)
-    se_u = jnp.sqrt(jnp.maximum(jnp.diag(Cu), 0.0))
-    se_u = jnp.where(in_null & active, jnp.inf, se_u)
-    dg = jnp.sqrt(jnp.diag(As_inv))
-    corr = As_inv / jnp.outer(dg, dg)
-    corr = jnp.where(both, corr, jnp.nan)
-    x = problem.to_x(u)
-    se_x = jnp.where(active, jnp.abs(problem.dx_du(u)) * se_u, jnp.nan)
-    se_x = jnp.where(active & jnp.isinf(se_u), jnp.inf, se_x)
-    ci_low, ci_high = _intervals(problem, u, se_u, active)
-    return dict(values=x, std_errors=se_x, ci_low=ci_low, ci_high=ci_high, correlation=corr,
-                at_bound=at_bound, condition_number=cond, eigenvalues=lam, eigenvectors=V)
-
-
-def _intervals(problem, u, se_u, active):
-    """95 % intervals u +- 1.96 se(u) mapped to x; the admissible range where undetermined."""
-    z = jnp.minimum(_Z95 * se_u, 1e3)
-    lo_x = jnp.where(active, problem.to_x(u - z), jnp.nan)
-    hi_x = jnp.where(active, problem.to_x(u + z), jnp.nan)
-    # a decreasing map would swap them (only (None, hi) bounds)
-    ci_low, ci_high = jnp.minimum(lo_x, hi_x), jnp.maximum(lo_x, hi_x)
-    # an undetermined parameter: the interval is the whole admissible range
-    lo_b = jnp.asarray([-jnp.inf if b.lo is None else b.lo for b in problem.bounds], u.dtype)
-    hi_b = jnp.asarray([jnp.inf if b.hi is None else b.hi for b in problem.bounds], u.dtype)
-    ci_low = jnp.where(jnp.isinf(se_u), lo_b, ci_low)
-    ci_high = jnp.where(jnp.isinf(se_u), hi_b, ci_high)
-    return ci_low, ci_high

@@ -152,7 +152,8 @@ def _compiled(problem, method, lr, batched):
     base shared), then over curves if ``batched``."""
     if method == "lm":
         def init(u, tests, base):
-            m = sum(jnp.size(getattr(t, q)) for t in tests for q in problem.quantities)
+            m = sum(jnp.size(getattr(t, q)) for t in tests for q in problem.quantities) \
+                + len(problem.priors)
             return _lm_init(problem, u, m, 1e-3)
         step = functools.partial(_lm_step, problem)
     else:
@@ -245,4 +246,5 @@ def _run(problem, method, lr, batched, u0, tests, base, max_iter, chunk, progres
     return FitResult(**fields, status=jnp.asarray(status, jnp.int32),
                      iterations=jnp.asarray(iters), best_start=jnp.asarray(best),
                      start_values=problem.to_x(u_start),
-                     names=problem.names, quantities=problem.quantities, bounds=problem.bounds)
+                     names=problem.names, quantities=problem.quantities, bounds=problem.bounds,
+                     model=problem.model, intervals=problem.intervals, priors=problem.priors)

@@ -17,6 +17,7 @@ from .pressure_sinkage import Ding as Ding
 from .pressure_sinkage import Reece as Reece
 from .pressure_sinkage import SelaEhrlich as SelaEhrlich
 from .pressure_sinkage import SlipSinkageRatio as SlipSinkageRatio
+from .excavation import SaturatingSlipSinkage as SaturatingSlipSinkage
 from .pressure_sinkage import bekker as bekker
 from .pressure_sinkage import bekker_modulus as bekker_modulus
 from .pressure_sinkage import bekker_sinkage as bekker_sinkage
@@ -33,7 +34,7 @@ from .shear import track_factor as track_factor
 
 __all__ = [
     "PressureSinkageLaw", "ShearLaw", "law",
-    "Bekker", "Reece", "SelaEhrlich", "Ding", "SlipSinkageRatio",
+    "Bekker", "Reece", "SelaEhrlich", "Ding", "SlipSinkageRatio", "SaturatingSlipSinkage",
     "bekker", "bekker_modulus", "bekker_sinkage", "reece", "sela_ehrlich", "unloading",
     "wong_unloading_stiffness",
     "JanosiHanamoto", "WongHump", "mohr_coulomb", "janosi_hanamoto", "mobilised", "track_factor",

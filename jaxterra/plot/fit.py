@@ -6,12 +6,13 @@ import numpy as np
 
 __all__ = ["plot_fit", "plot_correlation"]
 
-_LABELS = {"drawbar_pull": "DP / W [-]", "sinkage": "sinkage [mm]", "torque": "T / (W r) [-]"}
+_LABELS = {"drawbar_pull": "DP / W [-]", "sinkage": "sinkage [mm]", "torque": "T / (W r) [-]",
+           "lateral_force": "F_y / W [-]"}
 
 
 def _scaled(test, q, values):
     v = np.asarray(values, float)
-    if q == "drawbar_pull":
+    if q in ("drawbar_pull", "lateral_force"):
         return v / np.asarray(test.load, float)
     if q == "sinkage":
         return v * 1e3
@@ -25,7 +26,8 @@ def plot_fit(result, tests, *, model=None, points: int = 61, labels=None):
     ----------
     result : a single :class:`jaxterra.fit.FitResult`
     tests : the MeasuredTest (or sequence) that was fitted
-    model : the model used in the fit (default :class:`jaxterra.fit.SteadyModel`)
+    model : the model to draw with (default the fit's own, ``result.model``; else
+        :class:`jaxterra.fit.SteadyModel`)
     points : slips on the fitted curve
     labels : one legend label per test
 
@@ -39,6 +41,8 @@ def plot_fit(result, tests, *, model=None, points: int = 61, labels=None):
 
     if isinstance(tests, MeasuredTest):
         tests = [tests]
+    if model is None:
+        model = getattr(result, "model", None)
     model = steady_model() if model is None else model
     if isinstance(model, tuple):
         model = model[0]
@@ -50,8 +54,10 @@ def plot_fit(result, tests, *, model=None, points: int = 61, labels=None):
         lo, hi = float(np.min(s)), float(np.max(s))
         grid = np.linspace(lo, hi, points)
         load = float(np.mean(np.asarray(t.load)))
+        alpha = None if t.slip_angle is None else float(np.mean(np.asarray(t.slip_angle)))
         fine = MeasuredTest(slip=grid, drawbar_pull=np.zeros(points), load=load, gear=t.gear,
-                            length_scale=t.length_scale, sinkage_scale=t.sinkage_scale)
+                            length_scale=t.length_scale, sinkage_scale=t.sinkage_scale,
+                            slip_angle=alpha)
         pred = model(result.params, fine)
         lab = labels[k] if labels is not None else (t.name or f"test {k + 1}")
         for ax, q in zip(axes, qs):
