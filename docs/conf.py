@@ -57,6 +57,10 @@ def _copy_notebooks() -> None:
     """notebooks/*.ipynb -> docs/notebooks/ (so they lie inside the Sphinx source folder)."""
     target = DOCS / "notebooks"
     target.mkdir(exist_ok=True)
+    sources = {nb.name for nb in (ROOT / "notebooks").glob("*.ipynb")}
+    for stale in target.glob("*.ipynb"):  # a notebook removed or renamed in notebooks/
+        if stale.name not in sources:
+            stale.unlink()
     for nb in sorted((ROOT / "notebooks").glob("*.ipynb")):
         dst = target / nb.name
         if not dst.exists() or dst.read_bytes() != nb.read_bytes():

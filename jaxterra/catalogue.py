@@ -1,22 +1,23 @@
 """Published soil parameter sets with their sources (as pvlib's TEMPERATURE_MODEL_PARAMETERS).
 
-:data:`SOIL_PARAMETERS` maps a snake_case name to a dict of SI values and metadata:
+:data:`SOIL_PARAMETERS` maps a snake_case name to a dict of SI values and metadata, from Wong's
+table [1]_, Chang & Baker's Table 1 [2]_ and Upadhyaya & Wulfsohn's Tables 1-3 [3]_:
 
-=============== ===================== ===================================================
-key             unit                  meaning
-=============== ===================== ===================================================
-description     str                   what the terrain is, as the source names it
-c               [Pa]                  cohesion
-phi             [rad]                 friction angle
-k_c             [N/m^(n+1)]           Bekker cohesive modulus (None: not in Bekker form)
-k_phi           [N/m^(n+2)]           Bekker frictional modulus (None: not in Bekker form)
-n               [-]                   sinkage exponent
-K               [m] or None           Janosi-Hanamoto modulus; None where not published
+=============== ====================== ==================================================
+key             unit                   meaning
+=============== ====================== ==================================================
+description     str                    what the terrain is, as the source names it
+c               [Pa]                   cohesion
+phi             [rad]                  friction angle
+k_c             [N/m^(n+1)]            Bekker cohesive modulus (None: not in Bekker form)
+k_phi           [N/m^(n+2)]            Bekker frictional modulus (None: not in Bekker form)
+n               [-]                    sinkage exponent
+K               [m] or None            Janosi-Hanamoto modulus; None where not published
 k1, k2          [Pa/m^n], [Pa/m^(n+1)] width-linear modulus k = k1 + k2 b (Upadhyaya only)
-moisture_pct    [%] or None           moisture content as printed
-source          str                   full citation and table
-notes           str                   what is doubtful, converted or missing
-=============== ===================== ===================================================
+moisture_pct    [%] or None            moisture content as printed
+source          str                    full citation and table
+notes           str                    what is doubtful, converted or missing
+=============== ====================== ==================================================
 
 Use :func:`soil` to get a :class:`~jaxterra.soil.Soil`: it refuses (``ValueError`` naming the
 entry) to build a soil whose K was not published unless you give one, so no value is invented
@@ -101,7 +102,8 @@ _UPADHYAYA_SOURCE = (
     "Table 1"
 )
 
-#: Plate widths of the sinkage tests, Table 1 of [3] [m]: the range over which k1 + k2 b was fitted.
+#: Plate widths of the sinkage tests, Table 1 of [3]_ [m]: the range over which k1 + k2 b was
+#: fitted.
 YOLO_PLATE_WIDTHS = (0.075, 0.085, 0.100)
 
 _YOLO_K2_ARGUMENT = (

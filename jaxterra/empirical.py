@@ -1,4 +1,4 @@
-"""Empirical tire traction equations of Upadhyaya & Wulfsohn (1993) and their regressions.
+"""Empirical tire traction equations of Upadhyaya & Wulfsohn (1993) [1]_ and their regressions.
 
 Slip i is in PERCENT throughout this module, as the paper fits and prints it (the rest of the
 package uses fractions). Regression inputs use the paper's units, named in each function:
@@ -8,6 +8,8 @@ W [kN], areas [m^2], stresses [kPa], lengths [m], tire stiffness K_t [kN/m].
 - eq. (2): T/(r W) = a' (1 - b' exp(-c' i))                gross traction coefficient
 - TE = (NT/W) / (T/(r W)) (1 - i/100)                       tractive efficiency (conclusions)
 - Table 4's TE column: the average of TE over 0-30 % slip.
+
+The traction equations (1)-(2) for radial tires are those of Upadhyaya et al. (1989) [2]_.
 
 Regressions on soil and tire parameters (Yolo loam, 18.4R38 radial tire; valid in the tested
 range only, as the authors stress):

@@ -1,6 +1,7 @@
 """Running-gear pytrees: :class:`RigidWheel`, :class:`FlexibleTire` and :class:`Track`.
 
-Both are frozen dataclasses registered as JAX pytrees, so they can be ``vmap``-ed over (a batch
+The wheel quantities follow Wong [1]_, the flexible tire Miszklevitz [2]_. All are frozen
+dataclasses registered as JAX pytrees, so they can be ``vmap``-ed over (a batch
 of wheel sizes) and differentiated (``grad`` with respect to radius or width). Concrete values are
 validated at construction; traced values pass through unchecked.
 
@@ -68,7 +69,7 @@ class FlexibleTire(_Gear):
     """A pneumatic tire that flattens where the soil pressure would exceed P' = Pi + Pc.
 
     The soil under the tire cannot carry more than the limit pressure P' = inflation + carcass
-    pressure (eqs. 58-69 of Miszklevitz 1973 [2]); see :mod:`jaxterra.tire`.
+    pressure (eqs. 58-69 of Miszklevitz 1973 [2]_); see :mod:`jaxterra.tire`.
 
     Parameters
     ----------

@@ -6,7 +6,7 @@ of integration may be traced: :meth:`Rule.points` maps the nodes to [a, b] with 
 computed inside ``jit`` (for example entry and exit angles of a wheel), broadcasting over any
 leading batch shape.
 
-Closed Newton-Cotes rules (exact for polynomials of degree d, composite error O(h^p)):
+Closed Newton-Cotes rules [1]_ (exact for polynomials of degree d, composite error O(h^p)):
 
 =========== ====== ======= =========
 rule        points degree  order p
@@ -17,7 +17,8 @@ simpson_38  4      3       4
 boole       5      5       6
 =========== ====== ======= =========
 
-Gauss-Legendre with m points is exact to degree 2m - 1 (order 2m on composite panels).
+Gauss-Legendre with m points is exact to degree 2m - 1 (order 2m on composite panels) [1]_.
+Boole's rule is the 5-point Newton-Cotes rule of Miszklevitz's shear-stress integrals [2]_.
 
 References
 ----------
@@ -226,7 +227,7 @@ def integrate(f, a, b, rule: Rule):
 #:
 #: - Wong-Reece W, DP, T of a rigid wheel split at the stress peak theta_m (the kink); 210 cases,
 #:   r = 0.3 m, b = 0.15 m, c = 1 kPa, phi = 30 deg, n = 0.3 to 1.6, slip -0.5 to 0.9,
-#:   z0/r = 0.01 to 0.2, K = 5 and 20 mm; error relative to the integral of |integrand|.
+#:   z0/r = 0.01 to 0.2, K = 5 and 20 mm; error relative to the integral of ``|integrand|``.
 #:   Worst error with the rule on each piece: single Boole 3.5e-2, composite Boole x4 (17 nodes)
 #:   5.8e-3, composite trapezoid x16 1.2e-2, Gauss-Legendre 8: 6.2e-4, 16: 1.1e-4, 24: 3.9e-5,
 #:   32: 1.9e-5 (all limited by the (theta1 - theta)^n ends at n = 0.3); graded Gauss-Legendre

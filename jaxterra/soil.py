@@ -2,30 +2,30 @@
 
 Symbols (used once here, then freely in formulas):
 
-============ ===================== ====================================================
-field        unit                  meaning
-============ ===================== ====================================================
-c            [Pa]                  cohesion (Mohr-Coulomb)
-phi          [rad]                 angle of internal shearing resistance, in [0, pi/2)
-k_c          [N/m^(n+1)]           Bekker cohesive modulus of deformation
-k_phi        [N/m^(n+2)]           Bekker frictional modulus of deformation
-n            [-]                   sinkage exponent, > 0
-K            [m]                   Janosi-Hanamoto shear deformation modulus, > 0
-k_c_reece    [-]                   Reece's dimensionless cohesive modulus k_c' (optional)
-k_phi_reece  [-]                   Reece's dimensionless frictional modulus k_phi' (optional)
-unit_weight  [N/m^3]               soil unit weight gamma (optional; Reece, bulldozing)
-k_unload     [N/m^3]               unloading/reloading stiffness k_u of Wong's law (optional)
-n1           [-]                   slip-sinkage exponent slope, n(i) = n + n1 |i| (optional;
-                                   Ding et al. 2011, :mod:`jaxterra.slip_sinkage`)
-slip_sinkage [-]                   slip-sinkage coefficient a, sinkage ratio 1 + a |i|
-                                   (optional; :mod:`jaxterra.slip_sinkage`), > -1
-pressure_sinkage                   the pressure-sinkage law object (default
-                                   :class:`jaxterra.laws.Bekker`); its own parameters
-                                   are leaves, fitted by name as
-                                   ``"pressure_sinkage.<field>"``
-shear                              the shear law object (default
-                                   :class:`jaxterra.laws.JanosiHanamoto`)
-============ ===================== ====================================================
+================ ===================== ====================================================
+field            unit                  meaning
+================ ===================== ====================================================
+c                [Pa]                  cohesion (Mohr-Coulomb)
+phi              [rad]                 angle of internal shearing resistance, in [0, pi/2)
+k_c              [N/m^(n+1)]           Bekker cohesive modulus of deformation
+k_phi            [N/m^(n+2)]           Bekker frictional modulus of deformation
+n                [-]                   sinkage exponent, > 0
+K                [m]                   Janosi-Hanamoto shear deformation modulus, > 0
+k_c_reece        [-]                   Reece's dimensionless cohesive modulus k_c' (optional)
+k_phi_reece      [-]                   Reece's dimensionless frictional modulus k_phi' (optional)
+unit_weight      [N/m^3]               soil unit weight gamma (optional; Reece, bulldozing)
+k_unload         [N/m^3]               unloading/reloading stiffness k_u of Wong's law (optional)
+n1               [-]                   slip-sinkage exponent slope, n(i) = n + n1 ``|i|`` (optional;
+                                       Ding et al. 2011, :mod:`jaxterra.slip_sinkage`)
+slip_sinkage     [-]                   slip-sinkage coefficient a, sinkage ratio 1 + a ``|i|``
+                                       (optional; :mod:`jaxterra.slip_sinkage`), > -1
+pressure_sinkage                       the pressure-sinkage law object (default
+                                       :class:`jaxterra.laws.Bekker`); its own parameters
+                                       are leaves, fitted by name as
+                                       ``"pressure_sinkage.<field>"``
+shear                                  the shear law object (default
+                                       :class:`jaxterra.laws.JanosiHanamoto`)
+================ ===================== ====================================================
 
 Every contact model (rigid wheel, flexible tire, track, the vehicle's wheels) computes its
 normal stress with ``soil.pressure_sinkage`` and its shear stress with ``soil.shear`` (see

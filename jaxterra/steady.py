@@ -11,11 +11,11 @@ steps from the start below. ``method="newton"`` takes the slope by forward-mode
 differentiation instead (about twice the cost per step). Each step keeps a bracket
 [u_lo, u_hi] (g < 0 at u_lo, > 0 at u_hi) and bisects when a step leaves it.
 
-The start is Bekker's sinkage of a rigid wheel [1],
+The start is Bekker's sinkage of a rigid wheel [1]_,
 
     z0 = [3 W / ((3 - n)(k_c + b k_phi) sqrt(D))]^(2/(2n + 1)),  D = 2 r,
 
-scaled by a fitted factor of n and slip (about 1.3: the Wong-Reece stress peak lies ahead
+scaled by a fitted factor of n and slip (about 1.3: the Wong-Reece [2]_ stress peak lies ahead
 of the bottom, so it carries less than Bekker's distribution at the same sinkage).
 
 Derivatives follow the implicit function theorem (a ``jax.custom_jvp`` on the solve): the
@@ -24,7 +24,7 @@ dz0 = -(dW/dp . dp) / W_z at the solution, so gradients with respect to every so
 parameter (and the load, slip and previous rut) are exact, cost one extra force evaluation in
 forward or reverse mode, and do not depend on the number of steps.
 
-Status codes (:mod:`jaxterra.status`): CONVERGED when |W - load| <= rtol load; OUT_OF_CONTACT
+Status codes (:mod:`jaxterra.status`): CONVERGED when ``|W - load|`` <= rtol load; OUT_OF_CONTACT
 for a traced load <= 0 (zero forces); NOT_CONVERGED when the load cannot be carried with the
 rim sunk less than its radius below the surface it enters (the wheel is buried) or the steps
 ran out; INVALID for traced non-finite input or a slip outside [-1, 1]. Every field is finite.
@@ -78,7 +78,7 @@ def _start_scale(n, slip):
 def bekker_wheel_sinkage(soil, gear, load):
     """Bekker's rigid-wheel sinkage z0 = [3W / ((3 - n)(k_c + b k_phi) sqrt(D))]^(2/(2n+1)) [m].
 
-    Eq. (2.52) of Wong (2008) [1]; valid for n < 3 (the factor 3 - n is kept >= 0.5 beyond).
+    Eq. (2.52) of Wong (2008); valid for n < 3 (the factor 3 - n is kept >= 0.5 beyond).
 
     Parameters
     ----------
@@ -361,8 +361,8 @@ def steady_state(soil, gear, load, slip, *, distribution=None,
         about twice the cost per step); both on g(u) = log W - log load, u = log(z0 - z_f)
     previous_sinkage : optional maximum sinkage z_u [m] of a previous pass in the same rut
         (multi-pass; needs a distribution that accepts ``previous_sinkage``)
-    rtol : relative residual |W - load| / load accepted as converged [-]
-    slope : alpha [rad], |alpha| < pi/2, uphill positive (``None``: level ground). The soil
+    rtol : relative residual ``|W - load|`` / load accepted as converged [-]
+    slope : alpha [rad], ``|alpha|`` < pi/2, uphill positive (``None``: level ground). The soil
         carries the normal load W cos(alpha); the returned ``drawbar_pull`` is what is left
         after the grade resistance W sin(alpha), ``vertical_force`` the soil's normal reaction
 

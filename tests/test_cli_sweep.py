@@ -34,8 +34,16 @@ def test_cli_runs_resumes_and_summarises(tmp_path):
     out = tmp_path / "res"
     p = cli(str(cfg), "--out", str(out), "--plots")
     assert p.returncode == 0, p.stderr
-    summary = json.loads(p.stdout)
+    # stdout is a compact table (a header, one line per metric, the files); the full summary
+    # is OUT/summary.json
+    summary = json.loads((out / "summary.json").read_text())
     assert summary["n_samples"] == 12 and summary["status"] == {"converged": 12}
+    lines = p.stdout.splitlines()
+    assert lines[0].startswith("sweep: 12 samples, 12 converged")
+    assert len(lines) == len(summary["metrics"]) + 3, p.stdout
+    for key in summary["metrics"]:
+        assert any(ln.split()[:1] == [key] for ln in lines), (key, p.stdout)
+    assert "summary.json" in lines[-1] and "results.csv" in lines[-1]
     go = summary["metrics"]["go"]
     assert 0.0 <= go["ci_low"] <= go["probability"] <= go["ci_high"] <= 1.0
     assert "sweep: chunk 2/2" in p.stderr  # progress on stderr
@@ -44,8 +52,9 @@ def test_cli_runs_resumes_and_summarises(tmp_path):
                                r["drawbar_pull_coefficient"].mean(), rtol=1e-6)
     assert (out / "histograms.png").stat().st_size > 0 and (out / "go_probability.png").exists()
     # running again finds every chunk done and computes nothing
-    p2 = cli(str(cfg), "--out", str(out), "--quiet")
+    p2 = cli(str(cfg), "--out", str(out), "--quiet", "--json")
     assert p2.returncode == 0 and json.loads(p2.stdout)["metrics"] == summary["metrics"]
+    assert "sweep: chunk" not in p2.stderr
 
 
 @pytest.mark.parametrize("change, message", [

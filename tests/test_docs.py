@@ -12,8 +12,13 @@ import pytest
 sphinx_build = pytest.importorskip("sphinx.cmd.build")
 pytest.importorskip("myst_nb")
 
-# Sphinx 9 deprecates an autodoc interface napoleon still uses; not a warning of our documents
-pytestmark = pytest.mark.filterwarnings("ignore:The mapping interface for autodoc options")
+# Sphinx 9 deprecates interfaces napoleon (autodoc options) and myst-nb (BuildEnvironment.app)
+# still use: Python deprecation warnings of those extensions, not warnings of our documents
+# (those fail the build through -W)
+pytestmark = [
+    pytest.mark.filterwarnings("ignore:The mapping interface for autodoc options"),
+    pytest.mark.filterwarnings("ignore:'sphinx.environment.BuildEnvironment.app' is deprecated"),
+]
 
 DOCS = pathlib.Path(__file__).resolve().parent.parent / "docs"
 
@@ -26,10 +31,16 @@ def _build(src, out) -> int:
 def test_documentation_builds_without_warnings(tmp_path):
     assert _build(DOCS, tmp_path) == 0
     html = tmp_path / "html"
-    api = (html / "api" / "soil_and_laws.html").read_text()
-    assert "Soil" in api and "catalogue" in api  # autodoc read the docstrings
-    page = (html / "notebooks" / "01_soil_laws.html").read_text()
-    assert "<img" in page  # the gallery shows the committed figures
+    # one page per module (a module's numbered references [1] are local to its page), listed
+    # by the section pages; autodoc read the docstrings
+    assert 'href="jaxterra.catalogue.html"' in (html / "api" / "soil_and_laws.html").read_text()
+    assert 'id="jaxterra.soil.Soil"' in (html / "api" / "jaxterra.soil.html").read_text()
+    assert 'id="jaxterra.catalogue.soil"' in (html / "api" / "jaxterra.catalogue.html").read_text()
+    for nb in sorted((DOCS.parent / "notebooks").glob("*.ipynb")):
+        # every notebook is in the gallery; those committed with figures show them
+        page = (html / "notebooks" / f"{nb.stem}.html").read_text()
+        if '"image/png"' in nb.read_text():
+            assert "<img" in page, nb.name
     assert (html / "tour.html").exists() and (html / "cli.html").exists()
 
 

@@ -11,7 +11,9 @@ case-insensitive; UTF-8 with or without a byte-order mark, or Latin-1; LF or CRL
 
 An empty cell means "not measured". Headers may carry their unit as ``name [unit]`` (the
 ``jaxterra curve`` table reads back directly) when it is the unit above. A ``.json`` file holds
-the same columns as arrays (see jaxterra.fit.load_json). At most 100,000 rows.
+the same columns as arrays (see jaxterra.fit.load_json). At most 100,000 rows. In a ``jaxterra
+curve`` table, rows whose ``status`` is not ``converged`` are left out and ``vertical_force [N]``
+is the load when there is no load column and no ``--load``.
 
 Start and fixed parameters come from a catalogue soil (``--start``, default
 yolo_loam_dry_tilled: Upadhyaya & Wulfsohn 1993 Table 2, the catalogue entry that publishes
@@ -27,7 +29,7 @@ Example (a curve made by ``jaxterra curve``, fitted back with the defaults)::
 
     jaxterra curve --soil yolo_loam_dry_tilled --radius 0.3 --width 0.15 --load 1500 \\
         --slip-min 0.05 --slip-max 0.6 --slip-steps 6 --quiet --out curve.csv
-    jaxterra fit curve.csv --wheel 0.3 0.15 --load 1500 --json-out fit.json
+    jaxterra fit curve.csv --wheel 0.3 0.15 --json-out fit.json
 """
 
 from __future__ import annotations
@@ -90,9 +92,10 @@ def _count_rows(path: str) -> int:
         return sum(1 for _ in fh)
 
 
-def _normalised_copy(path: str) -> str | None:
+def _normalised_copy(path: str, load_column: bool = True) -> str | None:
     """A temporary copy of a CSV whose ``name [unit]`` headers are the loader's plain names
-    (columns the loader does not read dropped), or None if the header has no units."""
+    (columns the loader does not read dropped), or None if the header has no units.
+    ``load_column=False``: the load is given as an argument, not read from the table."""
     import csv
 
     with open(path, "rb") as fh:
@@ -109,22 +112,41 @@ def _normalised_copy(path: str) -> str | None:
     header = [h.strip().lower() for h in next(csv.reader([lines[k]]))]
     if not any("[" in h for h in header):
         return None
-    keep = [j for j, h in enumerate(header) if h in _UNIT_HEADERS or "[" not in h]
-    names = [_UNIT_HEADERS.get(header[j], header[j]) for j in keep]
-    if "drawbar_pull" in names and "drawbar_pull_coefficient" in names:
-        keep.pop(names.index("drawbar_pull_coefficient"))
-        names.remove("drawbar_pull_coefficient")
-    keep_names = dict(zip(keep, names))
-    rows = [[keep_names[j] for j in keep]]
+    keep, names = _kept_columns(header, load_column)
+    status = header.index("status") if "status" in header else None
+    rows, dropped = [names], 0
     for s in lines[k + 1:]:
         if not s.strip() or s.lstrip().startswith("#"):
             continue
         cells = next(csv.reader([s]))
+        if status is not None and status < len(cells) and cells[status].strip() != "converged":
+            dropped += 1  # a point of a computed table that did not converge is no reading
+            continue
         rows.append([cells[j] if j < len(cells) else "" for j in keep])
+    if dropped:
+        print(f"jaxterra fit: note: {path}: {dropped} row(s) whose status is not 'converged' "
+              "left out", file=sys.stderr)
     fd, tmp = tempfile.mkstemp(suffix=".csv", prefix="jaxterra-fit-")
     with os.fdopen(fd, "w", newline="") as fh:
         csv.writer(fh, lineterminator="\n").writerows(rows)
     return tmp
+
+
+def _kept_columns(header: list[str], load_column: bool) -> tuple[list[int], list[str]]:
+    """Indices and loader names of the columns of a ``name [unit]`` header that the loader
+    reads. A ``jaxterra curve`` table reads back: its ``status`` column selects rows (see
+    :func:`_normalised_copy`), and its ``vertical_force [N]``, the load the wheel carries at
+    equilibrium, is the load where the table has no load column (and ``load_column``)."""
+    keep = [j for j, h in enumerate(header)
+            if (h in _UNIT_HEADERS or "[" not in h) and h != "status"]
+    names = [_UNIT_HEADERS.get(header[j], header[j]) for j in keep]
+    if load_column and "load" not in names and "vertical_force [n]" in header:
+        keep.append(header.index("vertical_force [n]"))
+        names.append("load")
+    if "drawbar_pull" in names and "drawbar_pull_coefficient" in names:
+        keep.pop(names.index("drawbar_pull_coefficient"))
+        names.remove("drawbar_pull_coefficient")
+    return keep, names
 
 
 def _load(args, gear):
@@ -140,7 +162,7 @@ def _load(args, gear):
             return load_json(path, gear=gear, load=args.load, name=name)
         except RecursionError:
             raise ValueError(f"{path}: JSON nested too deeply") from None
-    tmp = _normalised_copy(path)
+    tmp = _normalised_copy(path, load_column=args.load is None)
     try:
         return load_csv(tmp or path, gear=gear, load=args.load, name=name)
     except ValueError as exc:

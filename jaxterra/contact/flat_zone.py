@@ -1,17 +1,17 @@
 """The flexible tire under the Wong-Reece stress distribution.
 
 A pneumatic tire cannot press on the soil harder than its limit pressure P' = Pi + Pc (inflation
-plus carcass pressure). Following Miszklevitz (1973) [1], eqs. (58)-(69), the tire is first
+plus carcass pressure). Following Miszklevitz (1973) [1]_, eqs. (58)-(69), the tire is first
 placed as a rigid rim at its "theoretical" sinkage z_TH (the axle sits r - z_TH above the
 undisturbed surface). Where the rigid-wheel normal stress would exceed P' the tire flattens:
 that *flat zone* carries the uniform pressure P', and outside it the rigid-wheel stresses hold.
 The soil under the flat zone sinks only as far as the soil's law allows
 under P',
 
-    z_P = (P' / k)^(1/n),   k = k_c / b + k_phi,                      (Bekker, eq. 1 of [2])
+    z_P = (P' / k)^(1/n),   k = k_c / b + k_phi,                      (Bekker, eq. 1 of [2]_)
 
 so the rut left by the tire is ``min(z_TH, z_P)`` deep, and the tire's deflection is
-``max(z_TH - z_P, 0)`` (Wong's "elastic mode" [3]: at low inflation the sinkage is set by the
+``max(z_TH - z_P, 0)`` (Wong's "elastic mode" [3]_: at low inflation the sinkage is set by the
 pressure, not the load).
 
 On the Wong-Reece patch (stress peak at theta_m = (c1 + c2 i) theta1) the flat zone is the angular
@@ -20,9 +20,9 @@ where the rim's local sinkage r (cos theta - cos theta1) equals z_P, and theta_b
 rear angle whose equivalent front angle is theta_f. Stresses are integrated over the undeflected
 rim: for a uniform pressure the arc and its chord have the same resultant,
 2 b r P' sin((theta_f - theta_b)/2), normal to the chord at the zone's centre angle (eqs. 67-69 of
-[1]), so this is exact for the normal force of the zone; the shear in the zone uses sigma = P'
-in the Janosi-Hanamoto law (eqs. 81-85 of [1]) and its small eccentricity (about 1 degree in
-[1]) is neglected, as there. On the flat zone the tread moves along the chord, so the shear
+[1]_), so this is exact for the normal force of the zone; the shear in the zone uses sigma = P'
+in the Janosi-Hanamoto law (eqs. 81-85 of [1]_) and its small eccentricity (about 1 degree in
+[1]_) is neglected, as there. On the flat zone the tread moves along the chord, so the shear
 displacement grows as under a track, dj = i dx = i r cos(theta) dtheta, not as on the rim,
 r [1 - (1 - i) cos(theta)] dtheta: at zero slip the flat zone adds no shear displacement.
 

@@ -1,9 +1,10 @@
 """Miszklevitz's parabolic stress distribution under a rigid wheel or a flexible tire.
 
-Miszklevitz (1973) [1] assumes that the normal stress under a wheel is a parabola that vanishes at
+Miszklevitz (1973) [1]_ assumes that the normal stress under a wheel is a parabola that vanishes at
 the entry and exit angles and peaks at the centre of the patch, with the peak given by Bekker's
-pressure-sinkage law at the depth of the patch centre. Shear follows Janosi-Hanamoto with the
-shear displacement of a slipping rim. This module computes the stresses and their resultants for
+pressure-sinkage law [2]_ at the depth of the patch centre. Shear follows Janosi-Hanamoto [3]_
+with the shear displacement of a slipping rim. This module computes the stresses and their
+resultants for
 
 - a wheel anywhere over a local terrain (original and current profile, any slope):
   :func:`wheel_soil_forces`, used by the vehicle equations of motion (:mod:`jaxterra.vehicle`);
@@ -18,16 +19,20 @@ Miszklevitz measures his gamma from the hull X axis, psi = gamma + theta with th
 (nose up positive); the hull-axis forces returned below are the paper's F_X and F_Z. The wheel
 spins clockwise (omega > 0 when rolling forward).
 
-Normal stress (eqs. 39-44, 45-48 of [1])
+Normal stress (eqs. 39-44, 45-48 of [1]_)::
+
     sigma(psi) = sigma_max (psi1 - psi)(psi - psi2) / ((psi1 - psi0)(psi0 - psi2)),
     psi0 = (psi1 + psi2) / 2,
+
 which is eq. (41) with A = -4 sigma_max / (psi1 - psi2)^2, B = -A (psi1 + psi2), C = A psi1 psi2.
 psi1 is the entry angle on the ORIGINAL profile (Fig. 13's theoretical entry gamma_1o; for a wheel
 on virgin soil the actual entry), psi2 the actual exit angle on the CURRENT (rutted) profile; the
 parabola is not extended to the theoretical exit on the original profile because the soil
 unloads at once (Figs. 12-13). The peak is Bekker's law at the depth z_m of the rim's point at
-psi0 below the original ground chord of slope theta_G (eqs. 43-44, 48):
+psi0 below the original ground chord of slope theta_G (eqs. 43-44, 48)::
+
     z_m = r sin(theta_G - psi0) - r sin(theta_G - psi1),   sigma_max = p(z_m),
+
 with p the soil's pressure-sinkage law (``soil.pressure_sinkage``; Bekker's (k_c/b + k_phi) z^n
 by default) and the shear from ``soil.shear`` (Janosi-Hanamoto by default).
 
@@ -44,11 +49,13 @@ continuously as that wheel lifts out of the rut.
 
 Shear (eqs. 49-51). The shear displacement of the rim point at psi is the tangential slip
 accumulated since the point entered the patch at psi1. For a hub moving at (v_x, v_z) and
-spinning at omega,
+spinning at omega::
+
     j = [omega r * r (psi1 - psi) + r (v_x (cos psi - cos psi1) + v_z (sin psi - sin psi1))] / D,
+
 with D = omega r this is exactly eq. (49), j = r[(psi1 - psi) + (1 - s)(cos(psi - a) -
 cos(psi1 - a))] for travel at angle a with slip s = 1 - V/(omega r) (eq. 50). We take
-D = max(|omega| r, sqrt(v_x^2 + v_z^2 + v_eps^2)), which is eq. (49) whenever the wheel drives,
+``D = max(|omega| r, sqrt(v_x^2 + v_z^2 + v_eps^2))``, which is eq. (49) whenever the wheel drives,
 the skid form (time base V instead of omega r) when it brakes, and j -> 0 (no shear) for a wheel
 at rest, without a division by zero. tau = (c + sigma tan phi)(1 - exp(-j/K)) (eq. 51; odd in j).
 
@@ -59,7 +66,7 @@ a flat chord of length L = 2 r sin((psi1P - psi2P)/2) (eq. 68) under uniform pre
 resultant 2 b r P' sin((psi1P - psi2P)/2) (eq. 69) acts normal to the chord, through the axle,
 at the zone's centre angle psi0 (eq. 67). The shear in the zone uses sigma = P' in eq. (51); its
 resultant is b L times the mean shear over the zone, along the chord, at arm r cos(half-angle)
-from the axle (eqs. 81-86; the eccentricity, about 1 deg in [1], is neglected as there).
+from the axle (eqs. 81-86; the eccentricity, about 1 deg in [1]_, is neglected as there).
 Outside the zone the rigid-wheel stresses hold.
 
 Forces (eqs. 20-23, 32-37). On the wheel, per unit angle, the normal stress gives
@@ -207,11 +214,13 @@ def _limit_pressure(gear):
 
 
 def parabola_normal_force(sigma_max, entry_angle, exit_angle, radius, width):
-    """Closed-form resultant of the parabolic normal stress on a rigid wheel, eqs. (55)-(56) of [1].
+    """Closed-form resultant of the parabolic normal stress on a rigid wheel, eqs. 55-56 of [1]_.
 
-    With sigma = A psi^2 + B psi + C (eq. 41, zero at both ends),
+    With sigma = A psi^2 + B psi + C (eq. 41, zero at both ends)::
+
         ∫ sigma cos psi = [sigma sin psi + (2 A psi + B) cos psi - 2 A sin psi],
         ∫ sigma sin psi = [-sigma cos psi + (2 A psi + B) sin psi + 2 A cos psi],
+
     between psi2 and psi1; the force on the wheel is -b r (∫ sigma cos, ∫ sigma sin).
 
     Parameters

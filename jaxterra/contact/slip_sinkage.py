@@ -6,22 +6,22 @@ this over-predicts drawbar pull (Chang & Baker [4]_: by 15-40 % for the M113 in 
 Three models, each a *transformation of the inputs* of a plain model, so that every one reduces
 exactly to the plain model when its coefficient is at its neutral value:
 
-1. :class:`DingSlipSinkage` -- a slip-dependent sinkage exponent (Ding et al. [1]_)
+1. :class:`DingSlipSinkage` -- a slip-dependent sinkage exponent (Ding et al. [1]_)::
 
        n(i) = n0 + n1 |i|,
 
    with n0 = ``Soil.n`` and n1 = ``Soil.n1``. Ding et al. write it on Reece's dimensionless
-   depth z/b; with the modulus fixed at its plate value this is
+   depth z/b; with the modulus fixed at its plate value this is::
 
        sigma = k z^n0 (z / b_ref)^(n1 |i|)  =  [k b_ref^(-n1 |i|)] z^(n0 + n1 |i|),
 
-   i.e. Bekker's law with exponent n0 + n1 |i| and moduli k_c, k_phi scaled by
-   b_ref^(-n1 |i|) (b_ref the gear width by default, so the result is the same in any unit
+   i.e. Bekker's law with exponent ``n0 + n1 |i|`` and moduli k_c, k_phi scaled by
+   ``b_ref^(-n1 |i|)`` (b_ref the gear width by default, so the result is the same in any unit
    system). For n1 > 0 and z < b_ref the soil is softer the more the wheel slips.
 
 2. :class:`SlipSinkageCoefficient` -- a slip-sinkage coefficient K_s, the ratio of the sinkage at
    slip i to the static sinkage at the same pressure, the quantity Lyasko [2]_ analyses. Here it
-   is taken linear in the slip magnitude,
+   is taken linear in the slip magnitude::
 
        K_s(i) = 1 + a |i|,   a = ``Soil.slip_sinkage`` (> -1),
 
@@ -35,7 +35,7 @@ exactly to the plain model when its coefficient is at its neutral value:
 3. :func:`track_slip_sinkage_steady_state` -- Chang & Baker's reduced Penetro-Shear values
    (k', n', c', phi' of their Table 1, measured by a plate that rotates while it penetrates)
    used as a slip-sinkage model of a track: at zero slip the track runs on the plate
-   (Bevameter) values, and with slip it moves toward the Penetro-Shear values with the weight
+   (Bevameter) values, and with slip it moves toward the Penetro-Shear values with the weight::
 
        w(i) = g(|i| L / K_s),   g(x) = 1 - (1 - e^(-x)) / x,
 
@@ -54,7 +54,7 @@ default; Miszklevitz's also works), so ``jaxterra.steady_state(soil, gear, load,
 distribution=DingSlipSinkage())`` and ``jaxterra.performance_curve`` work unchanged, and the
 coefficients are leaves of :class:`jaxterra.Soil`: they vmap and the fitting machinery
 (:func:`jaxterra.fit.fit_soil`) fits them by name (``free=("n", "n1")``). The models compose:
-``DingSlipSinkage(base=SlipSinkageCoefficient())``. Negative slip (braking, skid) uses |i|.
+``DingSlipSinkage(base=SlipSinkageCoefficient())``. Negative slip (braking, skid) uses ``|i|``.
 
 Whether a data set can tell a slip-sinkage model from the plain one is answered by
 :func:`compare_with_plain` (fits both, an F test on the extra coefficients, the interval of each
@@ -126,7 +126,7 @@ def _check_base(owner, base):
 
 
 def ding_exponent(soil, slip):
-    """n(i) = n0 + n1 |i| [-], the slip-dependent sinkage exponent of Ding et al. (2011) [1]_.
+    """n(i) = n0 + n1 ``|i|`` [-], the slip-dependent sinkage exponent of Ding et al. (2011) [1]_.
 
     Parameters
     ----------
@@ -137,7 +137,7 @@ def ding_exponent(soil, slip):
 
 
 def slip_sinkage_ratio(soil, slip):
-    """K_s(i) = 1 + a |i| [-], sinkage at slip i over the static sinkage (a = Soil.slip_sinkage).
+    """K_s(i) = 1 + a ``|i|`` [-], the sinkage at slip i over the static sinkage (a: slip_sinkage).
 
     Parameters
     ----------
@@ -220,7 +220,7 @@ class _Wrapper(ContactModel):
 
 @dataclasses.dataclass(frozen=True)
 class DingSlipSinkage(_Wrapper):
-    """Slip-dependent sinkage exponent n(i) = n0 + n1 |i| (Ding et al. 2011 [1]_).
+    """Slip-dependent sinkage exponent n(i) = n0 + n1 ``|i|`` (Ding et al. 2011 [1]_).
 
     A static (hashable) stress distribution: pass it as ``distribution=`` to
     :func:`jaxterra.steady_state` or :func:`jaxterra.performance_curve`. n0 is ``Soil.n``, n1
@@ -244,7 +244,7 @@ class DingSlipSinkage(_Wrapper):
                        lo_open=True, unit="[m]")
 
     def soil_at(self, soil, gear, slip):
-        """The plain-law soil equivalent at slip i: n' = n0 + n1 |i|, (k_c, k_phi) b_ref^(-n1 |i|).
+        """The plain-law soil at slip i: n' = n0 + n1 ``|i|``, (k_c, k_phi) b_ref^(-n1 ``|i|``).
 
         Parameters
         ----------
@@ -258,7 +258,7 @@ class DingSlipSinkage(_Wrapper):
 
 @dataclasses.dataclass(frozen=True)
 class SlipSinkageCoefficient(_Wrapper):
-    """Slip-sinkage coefficient K_s = 1 + a |i| as slip-dependent moduli k K_s^(-n) (module doc,
+    """Slip-sinkage coefficient K_s = 1 + a ``|i|`` as slip-dependent moduli k K_s^(-n) (module doc,
     model 2; Lyasko [2]_, Reece [3]_). a is ``Soil.slip_sinkage`` (0: the base distribution).
 
     Parameters
@@ -272,7 +272,7 @@ class SlipSinkageCoefficient(_Wrapper):
         _check_base("SlipSinkageCoefficient", self.base)
 
     def soil_at(self, soil, gear, slip):
-        """The soil at slip i: k_c, k_phi scaled by K_s(i)^(-n), K_s = 1 + a |i|.
+        """The soil at slip i: k_c, k_phi scaled by K_s(i)^(-n), K_s = 1 + a ``|i|``.
 
         Parameters
         ----------
@@ -286,7 +286,7 @@ class SlipSinkageCoefficient(_Wrapper):
 
 # ----------------------------------------------------------------------------- tracks
 def penetro_shear_weight(track, slip, displacement):
-    """Weight w(i) = g(|i| L / K_s) of the Penetro-Shear values at slip i [-] (module doc).
+    """Weight w(i) = g(``|i|`` L / K_s) of the Penetro-Shear values at slip i [-] (module doc).
 
     Parameters
     ----------
@@ -296,7 +296,7 @@ def penetro_shear_weight(track, slip, displacement):
 
     Returns
     -------
-    w in [0, 1): 0 at zero slip, rising like |i| L / (2 K_s), toward 1 when |i| L >> K_s.
+    w in [0, 1): 0 at zero slip, rising like ``|i|`` L / (2 K_s), toward 1 when ``|i|`` L >> K_s.
     """
     k = jnp.asarray(displacement)
     finite = jnp.isfinite(k) & (k > 0)

@@ -160,7 +160,7 @@ def track_steady_state(soil: Soil, track: Track, load, slip, slope=None) -> Oper
     track : :class:`Track`
     load : W, vertical load on the track [N], > 0
     slip : i [-], in [-1, 1]
-    slope : alpha [rad], |alpha| < pi/2, uphill positive (``None``: level). The soil carries
+    slope : alpha [rad], ``|alpha|`` < pi/2, uphill positive (``None``: level). The soil carries
         W cos(alpha) and the drawbar pull is net of the grade resistance W sin(alpha).
 
     Returns

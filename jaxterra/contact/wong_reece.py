@@ -1,12 +1,12 @@
 """Stress under a rigid wheel or a flexible tire, and the resulting soil forces.
 
-The default distribution is Wong & Reece's [1] (angles theta measured
+The default distribution is Wong & Reece's [1]_ (angles theta measured
 from the downward vertical through the axle, positive forward):
 
 - entry angle theta1 = arccos(1 - z0/r) (computed as 2 arcsin(sqrt(z0 / 2r)), accurate at small
   sinkage), rear angle theta2 = exit_angle - (c3 + c4 i) theta1 (0 by default, negative behind
   the axle);
-- angle of maximum stress theta_m = (c1 + c2 i) theta1, c1 = 0.43, c2 = 0.32 [2];
+- angle of maximum stress theta_m = (c1 + c2 i) theta1, c1 = 0.43, c2 = 0.32 [2]_;
 - front (theta_m <= theta <= theta1): sigma = p(r (cos theta - cos theta1)), p the soil's
   pressure-sinkage law (``soil.pressure_sinkage``; Bekker's (k_c/b + k_phi) z^n by default);
 - rear (theta2 <= theta < theta_m): sigma at the equivalent front angle
@@ -333,8 +333,8 @@ class WongReece(ContactModel):
 
     Parameters
     ----------
-    c1 : [-], 0.43 for most soils [2]
-    c2 : [-], 0.32 [2]
+    c1 : [-], 0.43 for most soils [2]_
+    c2 : [-], 0.32 [2]_
     c3 : [-], rear angle at zero slip as a fraction of theta1 (default 0)
     c4 : [-], its change with slip (default 0)
     exit_angle : theta2 at c3 = c4 = 0 [rad], in (-pi/2, 0]; 0 (no rear contact) by default
@@ -405,7 +405,7 @@ class WongReece(ContactModel):
 
 def wong_reece_stresses(soil, gear, theta, sinkage, slip, *, c1=0.43, c2=0.32, exit_angle=0.0,
                         previous_sinkage=None, c3=0.0, c4=0.0):
-    """Normal and shear stress (sigma, tau) [Pa] at angles theta under a wheel (Wong-Reece [1]).
+    """Normal and shear stress (sigma, tau) [Pa] at angles theta under a wheel (Wong-Reece [1]_).
 
     Parameters
     ----------

@@ -47,7 +47,7 @@ class MeasuredTest:
     gear : the running gear pytree that made the test (``RigidWheel``, ``FlexibleTire``,
         ``Track``...), or None for a model that does not need one
     sinkage_scale : scale dividing sinkage residuals [m]; default the largest measured
-        |sinkage| (1 m if none), so sinkage residuals are relative like DP/W
+        ``|sinkage|`` (1 m if none), so sinkage residuals are relative like DP/W
     length_scale : length r dividing torque residuals T/(W r) [m]; default the gear's
         ``radius`` (or ``sprocket_radius``), else 1 m
     lateral_force : side force F_y [N], shape (S,) or None (not measured); residuals F_y / W

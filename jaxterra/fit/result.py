@@ -155,8 +155,8 @@ class FitResult:
                         max_terms: int = 3) -> list[str]:
         """Plain-language notes on what the data do not determine (single fits only).
 
-        * pairs of parameters whose |correlation| >= ``corr_threshold``: "k_c and k_phi are not
-          separately identifiable (|corr| = 0.999)";
+        * pairs of parameters whose ``|correlation|`` >= ``corr_threshold``: "k_c and k_phi are not
+          separately identifiable (``|corr|`` = 0.999)";
         * near-null directions of the scaled J^T J (eigenvalue / largest < ``eig_threshold``)
           not already explained by such a pair, as combinations of parameter names;
         * parameters with no effect on the fitted data, and parameters at a bound.

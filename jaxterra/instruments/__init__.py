@@ -2,7 +2,8 @@
 and plate tests of real data (:mod:`jaxterra.instruments.plate_tests`: trials, cleaning,
 bootstrap over trials).
 
-Every reduction returns a small frozen dataclass that carries its estimates, standard errors,
+The soil values they reduce to are those of Wong [3]_, sections 2.2-2.4. Every reduction
+returns a small frozen dataclass that carries its estimates, standard errors,
 95 % intervals and residuals. Intervals come from the least-squares Jacobian J at the solution:
 cov = s^2 (J^T J)^(-1), s^2 = RSS / (N - P), half-width t_(0.975, N-P) sqrt(diag cov) (the
 Student t quantile from :func:`t_quantile_975`). The Gauss-Newton iterations are plain JAX with

@@ -147,7 +147,7 @@ def _line_rss(log_z, log_p):
 def remove_zero_offset(trial: PlateTrial, tol: float = 5e-4) -> tuple[PlateTrial, list[str]]:
     """Remove a zero offset z_0 of the sinkage readout: the z_0 for which log p is most
     nearly linear in log(z - z_0) (a power law from the true surface), found by golden
-    section on [-z_max, 0.95 z_min]; applied when |z_0| > ``tol`` [m]. Readings at or above
+    section on [-z_max, 0.95 z_min]; applied when ``|z_0|`` > ``tol`` [m]. Readings at or above
     the surface after the shift are dropped."""
     z, p = trial.sinkage, trial.pressure
     ok = p > 0
@@ -239,7 +239,8 @@ class PlateReduction:
     flags : negative moduli and other warnings, in words
     removed : what the cleaning removed, per trial, in words
     n_trials : trials per plate width, ``{width: count}``
-    between_trial_sd : std of the trials' mean log residual (the scatter between trials) [-]
+    between_trial_sd : [-] standard deviation of the trials' mean log residual (the scatter
+        between trials)
     rms : root mean square of the log residuals of all readings [-]
     boot : the bootstrap estimates, shape (n_boot, 3)
     """

@@ -8,7 +8,7 @@ linear in slip (:class:`~jaxterra.laws.SlipSinkageRatio`) cannot follow. This la
 
     K_s(i) = 1 + a (1 - exp(-|i| / i_s))                                             (1)
 
-rising from 1 at zero slip with slope a / i_s and saturating at 1 + a for |i| >> i_s, and
+rising from 1 at zero slip with slope a / i_s and saturating at 1 + a for ``|i|`` >> i_s, and
 realises it as Reece (1965) makes the moduli depend on slip: Bekker's law with moduli
 k K_s^(-n), p = k (z / K_s)^n, so a plate (or a wheel's rim element) sinks exactly K_s times
 deeper than at zero slip under the same pressure.
@@ -44,7 +44,7 @@ __all__ = ["SaturatingSlipSinkage"]
 @law
 class SaturatingSlipSinkage(PressureSinkageLaw):
     """Bekker's law under the saturating slip-sinkage ratio K_s(i) of eq. (1):
-    p = k (z / K_s)^n, K_s = 1 + a (1 - exp(-|i| / i_s)).
+    p = k (z / K_s)^n, K_s = 1 + a (1 - exp(-``|i|`` / i_s)).
 
     Parameters
     ----------
@@ -66,7 +66,7 @@ class SaturatingSlipSinkage(PressureSinkageLaw):
         return ok if width is None else ok & (bekker_modulus(width, soil.k_c, soil.k_phi) > 0)
 
     def ratio(self, slip):
-        """K_s(i) = 1 + a (1 - exp(-|i| / i_s)) [-] (kept > 0), eq. (1)."""
+        """K_s(i) = 1 + a (1 - exp(-``|i|`` / i_s)) [-] (kept > 0), eq. (1)."""
         s = jnp.where(self.slip_scale > 0, self.slip_scale, 1.0)
         ks = 1.0 + self.a * (1.0 - jnp.exp(-jnp.abs(slip) / s))
         return jnp.where(ks > 0, ks, 1.0)

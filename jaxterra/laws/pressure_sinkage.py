@@ -64,7 +64,7 @@ def bekker_sinkage(p, width, k_c, k_phi, n):
 
 
 def reece(z, width, c, unit_weight, k_c_reece, k_phi_reece, n):
-    """Reece's pressure-sinkage law p = (c k_c' + gamma b k_phi') (z/b)^n [2].
+    """Reece's pressure-sinkage law p = (c k_c' + gamma b k_phi') (z/b)^n (Reece 1965).
 
     Parameters
     ----------
@@ -79,7 +79,7 @@ def reece(z, width, c, unit_weight, k_c_reece, k_phi_reece, n):
 
 
 def sela_ehrlich(z, hydraulic_radius, p0, p1, k0, k1, n, compaction=0.0):
-    """Sela-Ehrlich modification of Bekker's law, eq. (2) of Miszklevitz (1973) [4].
+    """Sela & Ehrlich's (1971) modification of Bekker's law, eq. (2) of Miszklevitz (1973).
 
     p = (p0 + p1 / R_h) + (k0 + k1 / R_h) (z + I)^n   for z > 0, else 0
 
@@ -103,12 +103,12 @@ def sela_ehrlich(z, hydraulic_radius, p0, p1, k0, k1, n, compaction=0.0):
 
 
 def wong_unloading_stiffness(z_max, k0, A_u):
-    """Wong's unloading/reloading stiffness k_u = k0 + A_u z_u [N/m^3] ([3], eq. 2.39)."""
+    """Wong's unloading/reloading stiffness k_u = k0 + A_u z_u [N/m^3] (Wong 2008, eq. 2.39)."""
     return k0 + A_u * z_max
 
 
 def unloading(z, z_max, p_max, k_unload):
-    """Pressure on unloading or reloading below a previous maximum sinkage [3].
+    """Pressure on unloading or reloading below a previous maximum sinkage (Wong 2008).
 
     p = p_u - k_u (z_u - z) for z < z_u (clipped at 0: soil carries no tension); for
     z >= z_u the caller continues on the virgin loading law. ``k_unload = 0`` models a rut that
@@ -204,10 +204,10 @@ class SelaEhrlich(PressureSinkageLaw):
 
 @law
 class Ding(PressureSinkageLaw):
-    """Bekker's law with a slip-dependent exponent n(i) = n + n1 |i| (Ding et al. 2011).
+    """Bekker's law with a slip-dependent exponent n(i) = n + n1 ``|i|`` (Ding et al. 2011).
 
     Ding et al. write it on Reece's dimensionless depth z/b; with the moduli at their plate
-    values this is p = [k b_ref^(-n1 |i|)] z^(n + n1 |i|), b_ref the gear width unless
+    values this is p = [k b_ref^(-n1 ``|i|``)] z^(n + n1 ``|i|``), b_ref the gear width unless
     ``reference_length`` is given (the result is then the same in any unit system). n1 = 0 is
     :class:`Bekker`.
 
@@ -255,7 +255,7 @@ class Ding(PressureSinkageLaw):
 
 @law
 class SlipSinkageRatio(PressureSinkageLaw):
-    """A law under a slip-sinkage coefficient K_s(i) = 1 + a |i|: p(z) = base(z / K_s); for
+    """A law under a slip-sinkage coefficient K_s(i) = 1 + a ``|i|``: p(z) = base(z / K_s); for
     Bekker's law (the default base) p = k (z / K_s)^n.
 
     K_s is the ratio of the sinkage at slip i to the static sinkage at the same pressure (the
@@ -280,7 +280,7 @@ class SlipSinkageRatio(PressureSinkageLaw):
         return (self.a > -1.0) & self.base.valid(soil, width)
 
     def ratio(self, slip):
-        """K_s(i) = 1 + a |i| [-] (kept > 0)."""
+        """K_s(i) = 1 + a ``|i|`` [-] (kept > 0)."""
         ks = 1.0 + self.a * jnp.abs(slip)
         return jnp.where(ks > 0, ks, 1.0)
 

@@ -31,7 +31,7 @@ __all__ = ["mohr_coulomb", "janosi_hanamoto", "mobilised", "track_factor", "Jano
 
 def mobilised(x):
     """The Janosi-Hanamoto factor 1 - exp(-x) for x >= 0 and its odd extension exp(x) - 1 for
-    x < 0, x = j / K [-]: one ``expm1`` of -|x|, slope 1 at x = 0, never overflows."""
+    x < 0, x = j / K [-]: one ``expm1`` of -``|x|``, slope 1 at x = 0, never overflows."""
     pos = x >= 0
     sign = jnp.where(pos, 1.0, -1.0)
     return -sign * jnp.expm1(-sign * x)
@@ -41,7 +41,7 @@ def track_factor(x):
     """Mean of :func:`mobilised` over [0, x]: g(x) = 1 - (1 - exp(-x))/x, odd in x [-].
 
     x = i L / K for a track of length L at slip i. g(0) = 0, g'(0) = 1/2, g -> 1 as
-    x -> inf. For |x| < 1e-2 the Taylor series x/2 - x^2/6 + x^3/24 - x^4/120 (truncation
+    x -> inf. For ``|x|`` < 1e-2 the Taylor series x/2 - x^2/6 + x^3/24 - x^4/120 (truncation
     below 3e-11 relative), elsewhere the closed form with ``expm1``; the double ``where`` keeps
     the gradient finite at x = 0.
     """
@@ -55,7 +55,7 @@ def track_factor(x):
 
 
 def mohr_coulomb(sigma, c, phi):
-    """Mohr-Coulomb shear strength tau_max = c + sigma tan(phi) [Pa], eq. (3) of [2].
+    """Mohr-Coulomb shear strength tau_max = c + sigma tan(phi) [Pa], eq. (3) of Miszklevitz (1973).
 
     Parameters
     ----------
@@ -67,7 +67,7 @@ def mohr_coulomb(sigma, c, phi):
 
 
 def janosi_hanamoto(j, sigma, c, phi, K):
-    """Janosi-Hanamoto shear stress tau = (c + sigma tan phi)(1 - exp(-j/K)) [Pa] [1].
+    """Janosi & Hanamoto's (1961) shear stress tau = (c + sigma tan phi)(1 - exp(-j/K)) [Pa].
 
     Odd in the shear displacement j (a negative j, as under a braked wheel, gives a negative
     stress), finite in value and gradient at j = 0.
@@ -104,7 +104,7 @@ _HUMP = 1.0 - math.exp(-1.0)
 
 @law
 class WongHump(ShearLaw):
-    """A shear curve with a peak and a residual strength, for compact soils ([3], Wong's form):
+    """A shear curve with a peak and a residual strength, for compact soils (Wong 2008, 2.4):
 
         tau = tau_max K_r {1 + [1 / (K_r (1 - 1/e)) - 1] exp(1 - j/K_w)} (1 - exp(-j/K_w)),
 

@@ -27,9 +27,9 @@ def slip_sinkage_curves(
     slips=None,
 ):
     """DP/W and sinkage against slip of a rigid wheel on a catalogue soil: the plain
-    Wong-Reece model beside :class:`jaxterra.slip_sinkage.DingSlipSinkage` (n(i) = n0 + n1 |i|,
+    Wong-Reece model beside :class:`jaxterra.slip_sinkage.DingSlipSinkage` (n(i) = n0 + n1 ``|i|``,
     Ding et al. 2011) and :class:`jaxterra.slip_sinkage.SlipSinkageCoefficient`
-    (K_s = 1 + a |i|).
+    (K_s = 1 + a ``|i|``).
 
     Parameters
     ----------

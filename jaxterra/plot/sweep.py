@@ -130,7 +130,7 @@ def sensitivity_bars(sens, metric: str | None = None, *, scaled: bool = True,
     sens : :class:`jaxterra.sweep.Sensitivities`
     metric : which metric (default: the peak DP/W if present, else the first); a per-slip
         metric shows one bar per slip
-    scaled : multiply each gradient by :meth:`Sensitivities.scale` (|value|; 1 for a
+    scaled : multiply each gradient by :meth:`Sensitivities.scale` (``|value|``; 1 for a
         log-normal's mu): the change of the mean for a 100 % relative change of the
         parameter, comparable across units; infinite parameters (open truncation bounds) are
         left out

@@ -1,6 +1,6 @@
 """Miszklevitz (1973): the published tables of the wheeled-vehicle simulation.
 
-The report [1] simulates an M151A1-like 1/4-ton truck (planar, 6 degrees of freedom) climbing a
+The report [1]_ simulates an M151A1-like 1/4-ton truck (planar, 6 degrees of freedom) climbing a
 uniform slope of deformable soil from 60 in/s, and prints its forward velocity against time:
 
 - Table 1: the integral of the shear-stress function over the contact patch by a 5-point

@@ -1,9 +1,9 @@
 """Upadhyaya & Wulfsohn (1993): the 29 traction tests of an 18.4R38 tire on Yolo loam (Table 4),
 and the soil parameters back-calculated from them.
 
-Table 4 of [1] gives each test of an 18.4R38 radial tractor tire on Yolo loam as the fitted
+Table 4 of [1]_ gives each test of an 18.4R38 radial tractor tire on Yolo loam as the fitted
 curves NT/W = a (1 - exp(-c i)) and T/(r W) = a' (1 - b' exp(-c' i)) (slip i in percent, eqs. 1-2
-of [1]); we take those curves at 0-60 % slip as the measurements, with the loads and inflation
+of [1]_); we take those curves at 0-60 % slip as the measurements, with the loads and inflation
 pressures as printed, and fit the engine's tire model to each:
 
 (a) k and n fixed from the plate tests (Tables 2-3), c, phi and K free;
@@ -18,7 +18,7 @@ the plate law is k_phi = k1 + k2 b with k_c = 0 (an extrapolation from 75-100 mm
 
 Tire. 18.4R38: section width 18.4 in = 0.467 m on a 38 in rim; with an aspect ratio of about
 0.85 the overall diameter is about 1.76 m, and the rolling radius about 0.83 m (the radius in
-eq. 2 of [1]; ASABE S296 tabulates rolling circumference for the size, about 5.2 m). The carcass
+eq. 2 of [1]_; ASABE S296 tabulates rolling circumference for the size, about 5.2 m). The carcass
 pressure is not published; 0 by default (soil pressure capped at the inflation pressure).
 
 References
@@ -67,7 +67,7 @@ _SOIL_ENTRY = {"dry_firm": "yolo_loam_dry_firm", "dry_tilled": "yolo_loam_dry_ti
 
 
 def upadhyaya_table4() -> dict:
-    """Table 4 of [1] as numpy arrays keyed by column (test, inflation_kPa, W_kN, a, c, a2, b2,
+    """Table 4 of [1]_ as numpy arrays keyed by column (test, inflation_kPa, W_kN, a, c, a2, b2,
     c2, R2_net, R2_torque, TE_avg_pct; ``soil`` and ``notes`` as lists of strings)."""
     rows = read_table(TABLE4)
     out = {}

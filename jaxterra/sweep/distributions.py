@@ -10,20 +10,20 @@ All distributions are frozen dataclass pytrees whose numeric parameters are leav
 ``jax.grad`` can differentiate a sample mean with respect to them. Concrete parameters are
 validated at construction (``ValueError`` naming the field, the value and the valid range).
 
-=================== ===================== ===================================================
-name (config)       parameters            transform of z ~ N(0, 1)
-=================== ===================== ===================================================
-``fixed``           value                 x = value
-``normal``          mean, std             x = mean + std z
-``lognormal``       median, cv            x = exp(mu + sigma z), mu = log(median),
-                                          sigma = sqrt(log(1 + cv^2)) (cv = std/mean of x)
-                    or mean, std          of x itself: sigma^2 = log(1 + (std/mean)^2),
-                                          mu = log(mean) - sigma^2/2
-                    or mu, sigma          of log x (the underlying normal)
-``uniform``         low, high             x = low + (high - low) Phi(z)
-``truncated_normal`` mean, std, low, high x = mean + std Phi^-1(Phi(a) + Phi(z)(Phi(b) - Phi(a))),
-                                          a = (low - mean)/std, b = (high - mean)/std
-=================== ===================== ===================================================
+==================== ===================== ===================================================
+name (config)        parameters            transform of z ~ N(0, 1)
+==================== ===================== ===================================================
+``fixed``            value                 x = value
+``normal``           mean, std             x = mean + std z
+``lognormal``        median, cv            x = exp(mu + sigma z), mu = log(median),
+                                           sigma = sqrt(log(1 + cv^2)) (cv = std/mean of x)
+                     or mean, std          of x itself: sigma^2 = log(1 + (std/mean)^2),
+                                           mu = log(mean) - sigma^2/2
+                     or mu, sigma          of log x (the underlying normal)
+``uniform``          low, high             x = low + (high - low) Phi(z)
+``truncated_normal`` mean, std, low, high  x = mean + std Phi^-1(Phi(a) + Phi(z)(Phi(b) - Phi(a))),
+                                           a = (low - mean)/std, b = (high - mean)/std
+==================== ===================== ===================================================
 
 Phi is the standard normal distribution function (``jax.scipy.special.ndtr``) and Phi^-1 its
 inverse (``ndtri``). The truncated normal is sampled by the inverse-CDF method in the tail that
@@ -34,7 +34,7 @@ A log-normal is asked in the terms one measures: its median and coefficient of v
 (``{"dist": "lognormal", "median": 1.5e6, "cv": 0.3}``), or the mean and standard deviation of
 x itself; ``mu`` and ``sigma`` of log x are still accepted. A normal's spread may also be given
 as a coefficient of variation (``{"dist": "normal", "mean": 1000.0, "cv": 0.4}``, std = cv
-|mean|). The object always holds ``mu`` and ``sigma`` (``to_config`` writes those), so the three
+``|mean|``). The object always holds ``mu`` and ``sigma`` (``to_config`` writes those), so the three
 forms of one distribution describe the same sweep.
 """
 

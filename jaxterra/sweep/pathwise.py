@@ -40,7 +40,7 @@ class Sensitivities:
 
     def scale(self, variable: str, parameter: str) -> float:
         """Factor turning d mean / d parameter into the change of the mean for a 100 %
-        relative change of the parameter: |value|, except for a log-normal's mu, whose
+        relative change of the parameter: ``|value|``, except for a log-normal's mu, whose
         derivative already is per relative change of the median exp(mu) (scale 1); 0 for an
         infinite value (an open truncation bound)."""
         if self.kinds.get(variable) == "lognormal" and parameter == "mu":

@@ -457,9 +457,11 @@ def load_columns(out_dir: str, *, allow_partial: bool = False) -> tuple[dict, di
 
     Raises
     ------
-    ValueError if chunks are missing or fail their check (unless ``allow_partial``: then the
-    good chunks only, with a warning for each bad one); :class:`ManifestError` for a corrupt
-    manifest.
+    ValueError
+        if chunks are missing or fail their check (unless ``allow_partial``: then the good
+        chunks only, with a warning for each bad one)
+    ManifestError
+        for a corrupt manifest
     """
     m = read_manifest(out_dir)
     if m["format_version"] < FORMAT_VERSION:

@@ -1,18 +1,18 @@
 """State and equations of motion of the planar vehicle (eqs. 94-99 of Miszklevitz 1973).
 
-Degrees of freedom (section III.A of [1]): hull surge x and heave z (the CG of the sprung mass, in
+Degrees of freedom (section III.A of [1]_): hull surge x and heave z (the CG of the sprung mass, in
 inertial axes: x horizontal forward, z up) and pitch theta (nose up positive); heave z_1, z_2 of
 each wheel station along the hull Z axis from its rest position (up positive, i.e. towards the
 hull: a compression); and one wheel spin omega (clockwise positive, rolling forward) shared by
 both axles (the transfer case).
 
-Forces (Fig. 18 of [1]): weight; the soil forces on each wheel from
+Forces (Fig. 18 of [1]_): weight; the soil forces on each wheel from
 :func:`jaxterra.miszklevitz.wheel_soil_forces` at the wheel's actual position, velocity and spin
 over the current terrain; the suspension force D_i = P_i + k_i z_i + c_i dz_i/dt along hull Z
 between hull and wheel (P_i the static preload); the driving torque T on the wheels and its
 reaction on the hull; the shear moments M_tau,i resisting the spin.
 
-The hull equations (94)-(96) and wheel equations (97)-(98) of [1] are written in hull axes with
+The hull equations (94)-(96) and wheel equations (97)-(98) of [1]_ are written in hull axes with
 the wheels' inertia in the hull X direction carried by the hull and the inertial coupling of
 wheel and hull accelerations neglected. We keep that coupling (the paper's recommendation 2,
 section VI.B): with generalised coordinates q = (x, z, theta, z_1, z_2) and the axle positions
@@ -27,10 +27,10 @@ is eq. (99):
     (I_w + I_e G^2) d omega/dt = T - n_w (M_tau,1 + M_tau,2),
 with G the total gear ratio, I_e the engine inertia and n_w the wheels per axle.
 
-Readings of the seed (its OCR is damaged; the validation runs are Tables 2-3 of [1]):
+Readings of the seed (its OCR is damaged; the validation runs are Tables 2-3 of [1]_):
 
 - Pitch moment of the soil forces: they act at the axle, plus the drive-torque reaction on the
-  hull (exact for a wheel whose normal stresses are radial). Eqs. (27), (38) of [1] instead give
+  hull (exact for a wheel whose normal stresses are radial). Eqs. (27), (38) of [1]_ instead give
   the X components arms to the rim (r cos alpha) and eq. (96)'s sign of M_W is illegible; the
   three readings (rim arms for the normal stress only; for both, with or without the drive
   reaction) move the 3 s velocities of the five runs by at most 5 in/s on the 2 cm grid and

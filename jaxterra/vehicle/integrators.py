@@ -1,6 +1,6 @@
 """Fixed-step integrators for ``lax.scan``: classical RK4 and Hamming's predictor-corrector.
 
-Both work on any pytree state. Miszklevitz (1973) [1] integrates the vehicle by "the Hamming
+Both work on any pytree state. Miszklevitz (1973) [1]_ integrates the vehicle by "the Hamming
 Predictor-Corrector Method" (section IV.C); the modified Hamming method [2, 3] is
 
     predictor (Milne):  p_{n+1} = y_{n-3} + (4h/3)(2 f_n - f_{n-1} + 2 f_{n-2})
@@ -11,7 +11,7 @@ Predictor-Corrector Method" (section IV.C); the modified Hamming method [2, 3] i
 
 fourth order, two evaluations of f per step (f(m_{n+1}), and f_{n+1} at the start of the next
 step), against four for RK4. It needs three back values: the first three steps are RK4 steps
-(the usual start [2]) and the first modifier uses p_0 - c_0 = 0.
+(the usual start [2]_) and the first modifier uses p_0 - c_0 = 0.
 
 :class:`HammingCarry` holds the back values; :func:`hamming_step` takes the step index (not
 batched, e.g. the counter of a ``lax.scan``) and switches between the RK4 start and the

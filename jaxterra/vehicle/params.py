@@ -1,6 +1,6 @@
 """Vehicle parameters: a planar (pitch-plane) wheeled vehicle, and an M151A1 1/4-ton truck.
 
-The vehicle of Miszklevitz (1973) [1], section III.A: a hull (sprung mass) free in surge, heave and
+The vehicle of Miszklevitz (1973) [1]_, section III.A: a hull (sprung mass) free in surge, heave and
 pitch; one wheel station per axle, free to heave along the hull's Z axis on a spring and damper;
 the wheels of both axles turn together (the transfer case), driven by the engine through the
 transmission. In the pitch plane each axle stands for its ``wheels_per_axle`` wheels: the soil

@@ -1,10 +1,10 @@
 """Powertrain: engine torque-speed map, transmission gears and the shift logic.
 
-Miszklevitz's program (section IV of [1]) "calculates engine torque; checks engine torque vs RPM
+Miszklevitz's program (section IV of [1]_) "calculates engine torque; checks engine torque vs RPM
 map and shifts to proper transmission gear". Here the engine torque at full throttle is a table
 against engine speed (linear interpolation, flat below its first speed: the clutch slips), the
 transmission has a list of ratios and a fixed final drive (transfer case and axles, the same for
-both axles: front and rear wheels turn together, as through the transfer case of [1]), and the
+both axles: front and rear wheels turn together, as through the transfer case of [1]_), and the
 gear is shifted up when the engine speed exceeds ``upshift_speed`` and down when it falls below
 ``downshift_speed``. The shift is a jump: it happens between integration steps, never inside one,
 and it can be switched off (``fixed_gear`` in :func:`jaxterra.vehicle.simulate`), as gradient

@@ -1,6 +1,6 @@
 """Time integration of the vehicle on a rutting terrain: :func:`simulate`.
 
-One time step (section IV of Miszklevitz 1973 [1]): integrate the equations of motion over dt
+One time step (section IV of Miszklevitz 1973 [1]_): integrate the equations of motion over dt
 with the terrain's current profile and the gear frozen (RK4, or Hamming's predictor-corrector
 started by RK4, :mod:`jaxterra.vehicle.integrators`); then press the profile where each wheel now
 is (front first, so the rear wheel runs in the front wheel's rut; :func:`terrain.press`) and apply

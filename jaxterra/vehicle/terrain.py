@@ -1,6 +1,6 @@
 """Terrain profile with ruts: original and current heights on a uniform grid, soil along x.
 
-Miszklevitz's program (section IV of [1]) stores the soil profile as coordinates, so any profile
+Miszklevitz's program (section IV of [1]_) stores the soil profile as coordinates, so any profile
 can be used; the soil parameters can vary along it; after each step the profile is modified where
 the wheels passed, and both the current and the original profile are kept. Here the profile has a
 fixed number N of nodes at a uniform spacing (so a batch of terrains has one shape and a lookup is
@@ -10,7 +10,7 @@ an index computation), heights are interpolated linearly, and the soil at each n
 Lookups for a wheel of radius r at axle abscissa x_h (:func:`local_terrain`):
 
 - original profile: the chord through the heights at x_h - 0.3 r and x_h + 0.3 r gives the local
-  ground slope theta_G and the height under the axle (eq. 42 of [1]: a chord as ground line);
+  ground slope theta_G and the height under the axle (eq. 42 of [1]_: a chord as ground line);
 - current profile: the line through the current heights at x_b - 0.25 r and x_b - 0.5 r, with
   x_b the lowest point of the rim, i.e. the rut just behind the wheel, which gives the actual
   exit angle (Fig. 13);
