@@ -4,9 +4,8 @@ its value and the valid range; traced values (inside ``jit``, ``vmap``, ``grad``
 
 from __future__ import annotations
 
-from typing import Any
-
 import dataclasses
+from typing import Any
 
 import jax
 import jax.numpy as jnp

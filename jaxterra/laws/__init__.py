@@ -12,12 +12,12 @@ Interfaces (what a new law subclasses): :class:`PressureSinkageLaw`, :class:`She
 from .base import PressureSinkageLaw as PressureSinkageLaw
 from .base import ShearLaw as ShearLaw
 from .base import law as law
+from .excavation import SaturatingSlipSinkage as SaturatingSlipSinkage
 from .pressure_sinkage import Bekker as Bekker
 from .pressure_sinkage import Ding as Ding
 from .pressure_sinkage import Reece as Reece
 from .pressure_sinkage import SelaEhrlich as SelaEhrlich
 from .pressure_sinkage import SlipSinkageRatio as SlipSinkageRatio
-from .excavation import SaturatingSlipSinkage as SaturatingSlipSinkage
 from .pressure_sinkage import bekker as bekker
 from .pressure_sinkage import bekker_modulus as bekker_modulus
 from .pressure_sinkage import bekker_sinkage as bekker_sinkage
