@@ -11,6 +11,7 @@ from __future__ import annotations
 import json
 import os
 
+import jax
 import pytest
 
 os.environ.setdefault("MPLBACKEND", "Agg")
@@ -46,3 +47,12 @@ def pytest_sessionfinish(session, exitstatus):
     with open(path, "w") as fh:
         json.dump(dict(sorted(existing.items())), fh, indent=1)
         fh.write("\n")
+
+
+@pytest.fixture(scope="module")
+def x64():
+    """Double precision for one module's tests, restoring the setting it found."""
+    previous = jax.config.jax_enable_x64
+    jax.config.update("jax_enable_x64", True)
+    yield
+    jax.config.update("jax_enable_x64", previous)

@@ -80,14 +80,6 @@ def _scipy_wheel(soil, radius, width, load, slip):
     return z, rb * integral(dp, z)
 
 
-@pytest.fixture(scope="module")
-def x64():
-    previous = jax.config.jax_enable_x64
-    jax.config.update("jax_enable_x64", True)
-    yield
-    jax.config.update("jax_enable_x64", previous)
-
-
 def test_rigid_wheel_matches_an_independent_scipy_computation(x64):
     for slip in (0.1, 0.5):
         op = jt.steady_state(SOIL, WHEEL, LOAD, slip)

@@ -30,7 +30,6 @@ from jaxterra.fit import (  # noqa: E402
     load_json,
     stack_tests,
 )
-from jaxterra.laws import PressureSinkageLaw, bekker, law  # noqa: E402
 
 NAMES = ("c", "phi", "k_c", "k_phi", "n", "K")
 
@@ -356,15 +355,7 @@ def test_extra_named_leaves_of_a_dict_start():
 
 
 # ----------------------------------------------------------------------------- laws by name
-@law
-class Stiffening(PressureSinkageLaw):
-    """A user's own law: Bekker's pressure stiffened with depth, p = k z^n (1 + m z / b)."""
-
-    m: object = 0.0  # [-]
-
-    def __call__(self, soil, width, sinkage, slip=0.0):
-        return bekker(sinkage, width, soil.k_c, soil.k_phi, soil.n) * (
-            1.0 + self.m * sinkage / width)
+from _laws import Stiffening  # noqa: E402  (the tests' own law)
 
 
 def law_model(soil, t):

@@ -124,17 +124,3 @@ def test_single_width_names_k_c_and_k_phi_as_not_separately_identifiable(campaig
     _, both, _ = campaign
     assert np.median(np.asarray(both.condition_number)) < 1e-6 * np.median(
         np.asarray(single.condition_number))
-
-
-if __name__ == "__main__":  # pragma: no cover - diagnostics
-    rng = np.random.default_rng(20240601)
-    tr = _draw(rng)
-    nar = tuple(_measure(tr, WIDTHS[0], w, rng) for w in LOADS)
-    wid = tuple(_measure(tr, WIDTHS[1], w, rng) for w in LOADS)
-    st = Soil(c=12e3, phi=np.radians(30.0), k_c=1e5, k_phi=6e5, n=0.95, K=0.015)
-    r = fit_batch(nar + wid, NAMES, start=st, max_iter=60)
-    v = np.asarray(r.values)
-    for k, nm in enumerate(NAMES):
-        inside = (np.asarray(r.ci_low)[:, k] <= tr[nm]) & (tr[nm] <= np.asarray(r.ci_high)[:, k])
-        print(nm, np.median(np.abs(v[:, k] / tr[nm] - 1)), inside.mean())
-    print(r.status, r.iterations)

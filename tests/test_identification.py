@@ -9,7 +9,6 @@ from __future__ import annotations
 import dataclasses
 import math
 
-import jax
 import jax.numpy as jnp
 import numpy as np
 import pytest
@@ -17,13 +16,7 @@ import pytest
 from jaxterra.fit import MeasuredTest, Prediction, fit_batch, fit_soil
 from jaxterra.fit._uncertainty import t975
 
-
-@pytest.fixture(scope="module", autouse=True)
-def x64():
-    previous = jax.config.jax_enable_x64
-    jax.config.update("jax_enable_x64", True)
-    yield
-    jax.config.update("jax_enable_x64", previous)
+pytestmark = pytest.mark.usefixtures("x64")  # double precision (conftest)
 
 
 SLIPS = np.array([0.05, 0.1, 0.2, 0.4, 0.7])

@@ -6,7 +6,6 @@ from __future__ import annotations
 
 import math
 
-import jax
 import numpy as np
 import pytest
 
@@ -17,12 +16,7 @@ from jaxterra.fit.joint import JointModel, plate_test, r_squared_by_kind, shear_
 TRUTH = jt.Soil(c=800.0, phi=math.radians(30.0), k_c=5.0e3, k_phi=1.2e6, n=0.9, K=0.015)
 
 
-@pytest.fixture(scope="module", autouse=True)
-def x64():
-    previous = jax.config.jax_enable_x64
-    jax.config.update("jax_enable_x64", True)
-    yield
-    jax.config.update("jax_enable_x64", previous)
+pytestmark = pytest.mark.usefixtures("x64")  # double precision (conftest)
 
 
 def _tests(seed=0):

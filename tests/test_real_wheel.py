@@ -26,12 +26,7 @@ FREE = ("c", "phi", "k_phi", "n", "K", "pressure_sinkage.a", "pressure_sinkage.s
 SOIL = ("c", "phi", "k_phi", "n", "K")
 
 
-@pytest.fixture(scope="module", autouse=True)
-def x64():
-    previous = jax.config.jax_enable_x64
-    jax.config.update("jax_enable_x64", True)
-    yield
-    jax.config.update("jax_enable_x64", previous)
+pytestmark = pytest.mark.usefixtures("x64")  # double precision (conftest)
 
 
 def _start():

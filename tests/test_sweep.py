@@ -21,7 +21,6 @@ import scipy.stats as st  # noqa: E402
 import jaxterra  # noqa: E402
 from jaxterra import status  # noqa: E402
 from jaxterra import sweep as sw  # noqa: E402
-from jaxterra.laws import PressureSinkageLaw, bekker, law  # noqa: E402
 
 
 def stand_in(x):
@@ -328,16 +327,7 @@ def test_no_recompile_for_new_seed_or_distribution_parameters():
 
 
 # ------------------------------------------------------------------ soil laws in sweeps
-@law
-class Stiffening(PressureSinkageLaw):
-    """A user's own law: Bekker's pressure stiffened with depth, p = k z^n (1 + m z / b)."""
-
-    m: object = 0.0  # [-]
-
-    def __call__(self, soil, width, sinkage, slip=0.0):
-        return bekker(sinkage, width, soil.k_c, soil.k_phi, soil.n) * (
-            1.0 + self.m * sinkage / width)
-
+from _laws import Stiffening  # noqa: E402  (the tests' own law)
 
 TEMPLATE = jaxterra.Soil(c=800.0, phi=0.5, k_c=990.0, k_phi=1.5e6, n=1.1, K=0.025,
                          k_c_reece=0.3, pressure_sinkage=Stiffening(m=0.25),

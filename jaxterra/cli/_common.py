@@ -138,3 +138,17 @@ def fmt(value, unit: str = "", digits: int = 4) -> str:
     if value is None or (isinstance(value, float) and not math.isfinite(value)):
         return "n/a"
     return f"{value:.{digits}g}" + (f" {unit}" if unit and unit != "-" else "")
+
+
+#: the soil options shared by ``curve`` and ``simulate``: (flag, Soil field, help) in SI units
+SOIL_OPTIONS = (("--c", "c", "cohesion [Pa]"), ("--phi-deg", "phi", "friction angle [deg]"),
+                ("--k-c", "k_c", "cohesive modulus k_c [N/m^(n+1)]"),
+                ("--k-phi", "k_phi", "frictional modulus k_phi [N/m^(n+2)]"),
+                ("--n", "n", "sinkage exponent [-]"),
+                ("--K", "K", "shear deformation modulus [m]"))
+
+
+def add_soil_options(group) -> None:
+    """Add ``--c --phi-deg --k-c --k-phi --n --K`` (finite floats, SI; phi in degrees)."""
+    for flag, _, text in SOIL_OPTIONS:
+        group.add_argument(flag, type=finite_float, help=text)

@@ -27,7 +27,15 @@ import argparse
 import math
 import sys
 
-from ._common import bounded, csv_text, finite_float, output_file, write_text
+from ._common import (
+    SOIL_OPTIONS,
+    add_soil_options,
+    bounded,
+    csv_text,
+    finite_float,
+    output_file,
+    write_text,
+)
 
 _COLUMNS = ("slip [-]", "sinkage [m]", "entry_angle [deg]", "vertical_force [N]",
             "drawbar_pull [N]", "drawbar_pull_coefficient [-]", "torque [N m]", "thrust [N]",
@@ -42,12 +50,7 @@ def add_parser(sub) -> None:
                        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     s = p.add_argument_group("soil")
     s.add_argument("--soil", help="catalogue entry name")
-    s.add_argument("--c", type=finite_float, help="cohesion [Pa]")
-    s.add_argument("--phi-deg", type=finite_float, help="friction angle [deg]")
-    s.add_argument("--k-c", type=finite_float, help="cohesive modulus k_c [N/m^(n+1)]")
-    s.add_argument("--k-phi", type=finite_float, help="frictional modulus k_phi [N/m^(n+2)]")
-    s.add_argument("--n", type=finite_float, help="sinkage exponent [-]")
-    s.add_argument("--K", type=finite_float, help="shear deformation modulus [m]")
+    add_soil_options(s)
     g = p.add_argument_group("running gear")
     g.add_argument("--radius", type=finite_float, required=True, help="wheel radius [m]")
     g.add_argument("--width", type=finite_float, required=True, help="wheel width [m]")
@@ -83,8 +86,7 @@ def _soil(args):
     values.update({k: v for k, v in explicit.items() if v is not None})
     missing = [f for f in _SOIL_FIELDS if f not in values]
     if missing:
-        flags = {"c": "--c", "phi": "--phi-deg", "k_c": "--k-c", "k_phi": "--k-phi", "n": "--n",
-                 "K": "--K"}
+        flags = {field: flag for flag, field, _ in SOIL_OPTIONS}
         raise ValueError("soil incomplete: give --soil NAME or all of --c --phi-deg --k-c "
                          f"--k-phi --n --K (missing: {' '.join(flags[f] for f in missing)})")
     return Soil(**values)

@@ -27,7 +27,15 @@ import time
 
 from ..soil import INCH, POUND_FORCE
 from ..vehicle.params import SEED_K_C, SEED_K_UNLOAD
-from ._common import bounded, csv_text, finite_float, input_file, output_file, write_text
+from ._common import (
+    add_soil_options,
+    bounded,
+    csv_text,
+    finite_float,
+    input_file,
+    output_file,
+    write_text,
+)
 
 _KPHI = POUND_FORCE / INCH**3
 _KC = POUND_FORCE / INCH**2
@@ -48,12 +56,7 @@ def add_parser(subparsers) -> None:
     p.add_argument("--grade", type=bounded(float, -1.0, 1.0), default=0.15,
                    help="slope, rise/run [-] in [-1, 1] (default 0.15)")
     p.add_argument("--soil", help="catalogue soil (jaxterra soils); default the seed's soil")
-    p.add_argument("--c", type=finite_float, help="cohesion [Pa]")
-    p.add_argument("--phi-deg", type=finite_float, help="friction angle [deg]")
-    p.add_argument("--k-c", type=finite_float, help="k_c [N/m^(n+1)]")
-    p.add_argument("--k-phi", type=finite_float, help="k_phi [N/m^(n+2)]")
-    p.add_argument("--n", type=finite_float, help="sinkage exponent [-]")
-    p.add_argument("--K", type=finite_float, help="shear modulus K [m]")
+    add_soil_options(p)
     p.add_argument("--k-unload", type=finite_float, default=SEED_K_UNLOAD,
                    help="rebound modulus [N/m^3]")
     p.add_argument("--vehicle", metavar="FILE", help="vehicle JSON (default the M151A1-like)")
