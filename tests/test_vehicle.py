@@ -189,3 +189,19 @@ def test_no_recompile_for_new_dt_or_soil():
     n = _simulate._cache_size()
     _run(vehicle, _terrain(_soil(k_phi=2e7)), s0, 7e-4)
     assert _simulate._cache_size() == n
+
+
+def test_soil_table_interpolates_what_varies_and_keeps_the_laws():
+    from jaxterra.laws import Ding
+    from jaxterra.vehicle.terrain import _soil_table, soil_at
+
+    n = int(round(12.0 / 0.02)) + 1
+    k_phi = np.linspace(1e6, 2e6, n)
+    soil = jv.seed_soil(40.0).replace(k_phi=k_phi, pressure_sinkage=Ding(n1=0.2))
+    terrain = jv.Terrain.slope(soil, 0.0, length=12.0, spacing=0.02, start=-3.0)
+    table = _soil_table(terrain)
+    assert table.values.shape == (n, 1)  # only k_phi varies; the rest is kept once
+    s = soil_at(table, 10, 0.25)
+    assert float(s.k_phi) == pytest.approx(0.75 * k_phi[10] + 0.25 * k_phi[11], rel=1e-12)
+    assert float(s.c) == float(terrain.soil.c) and float(s.pressure_sinkage.n1) == 0.2
+    assert float(s.k_unload) > 0  # the reload modulus stands in for k_unload

@@ -159,38 +159,49 @@ def _interp(values, i, t):
 @jax.tree_util.register_dataclass
 @dataclasses.dataclass(frozen=True)
 class SoilTable:
-    """Per-node soil values: ``values`` (N, m) holds every leaf of the terrain's soil (its laws'
-    parameters included) and, last, the reload modulus; ``structure`` rebuilds a Soil."""
+    """The terrain's soil by node. Every leaf of the soil (its laws' parameters included), and
+    the reload modulus of :func:`jaxterra.contact.miszklevitz.reload_modulus` in place of
+    ``k_unload``, is either the same at every node (kept once, in ``constants``) or given per
+    node (a column of ``values``, (N, m), interpolated between nodes); ``varying`` (static)
+    says which, ``structure`` (static) rebuilds the Soil."""
 
     values: Any
+    constants: tuple
     structure: Any = dataclasses.field(metadata=dict(static=True))
+    varying: tuple = dataclasses.field(metadata=dict(static=True))
 
-    def __getitem__(self, index):
+    def rows(self, index):
+        """The per-node columns at ``index`` (any integer array)."""
         return self.values[index]
 
     def soil(self, row) -> Soil:
-        """The Soil of one row (or of rows stacked on a leading axis: a batch of soils), with
-        ``k_unload`` the reload modulus of :func:`jaxterra.contact.miszklevitz.reload_modulus`."""
-        row = jnp.asarray(row)
-        leaves = [row[..., k] for k in range(row.shape[-1] - 1)]
-        soil = jax.tree_util.tree_unflatten(self.structure, leaves)
-        return dataclasses.replace(soil, k_unload=row[..., -1])
+        """The Soil of interpolated or gathered per-node columns ``row`` (..., m)."""
+        cols = iter(jnp.moveaxis(jnp.asarray(row), -1, 0)) if self.values.shape[-1] else iter(())
+        consts = iter(self.constants)
+        leaves = [next(cols) if v else next(consts) for v in self.varying]
+        soil = jax.tree_util.tree_unflatten(self.structure, leaves[:-1])
+        return dataclasses.replace(soil, k_unload=leaves[-1])
 
 
 def _soil_table(terrain: Terrain) -> SoilTable:
-    """The :class:`SoilTable` of a terrain (every soil leaf, then the reload modulus)."""
+    """The :class:`SoilTable` of a terrain (per-node columns only for leaves that vary)."""
     s = terrain.soil
     n = terrain.size
     leaves, structure = jax.tree_util.tree_flatten(s)
-    cols = [*leaves, reload_modulus(s.k_unload)]
-    values = jnp.stack([jnp.broadcast_to(jnp.asarray(c, dtype=jnp.result_type(float)), (n,))
-                        for c in cols], axis=-1)
-    return SoilTable(values, structure)
+    leaves = [jnp.asarray(x, dtype=jnp.result_type(float)) for x in
+              (*leaves, reload_modulus(s.k_unload))]
+    varying = tuple(jnp.ndim(x) > 0 for x in leaves)
+    cols = [jnp.broadcast_to(x, (n,)) for x, v in zip(leaves, varying) if v]
+    values = jnp.stack(cols, axis=-1) if cols else jnp.zeros((n, 0))
+    constants = tuple(x for x, v in zip(leaves, varying) if not v)
+    return SoilTable(values, constants, structure, varying)
 
 
 def soil_at(table: SoilTable, i, t) -> Soil:
     """The soil interpolated at (index, fraction) from a :func:`_soil_table` (a traced Soil)."""
-    return table.soil(table[i] * (1.0 - t) + table[i + 1] * t)
+    if not table.values.shape[-1]:
+        return table.soil(())
+    return table.soil(table.rows(i) * (1.0 - t) + table.rows(i + 1) * t)
 
 
 def local_terrain(terrain: Terrain, table, current, hub_x, hub_z, radius):
@@ -279,13 +290,12 @@ def press(terrain: Terrain, table, current, hub_old, hub_new, gear, slope=0.0, *
     frac = jnp.where(crossed, (xj - xb0) / jnp.where(span > 0, span, 1.0), 0.0)
     zb = zb0 + (zb1 - zb0) * frac
     zo = terrain.original[gi]
-    rows = table[gi]
-    soil = table.soil(rows)  # one soil per crossed node
+    soil = table.soil(table.rows(gi))  # the soil of each crossed node
     law = soil.pressure_sinkage
     p = law(soil, b, zo - zb)
     if hasattr(gear, "inflation_pressure"):
         p_lim = gear.inflation_pressure + getattr(gear, "carcass_pressure", 0.0)
         p = jnp.minimum(p, p_lim)
         zb = jnp.maximum(zb, zo - law.sinkage(soil, b, p_lim))
-    new = jnp.minimum(current[gi], zb + p / rows[:, -1])
+    new = jnp.minimum(current[gi], zb + p / soil.k_unload)
     return current.at[jnp.where(crossed, gi, n)].set(new, mode="drop")
