@@ -155,7 +155,7 @@ def _fit(out: str, summary: dict) -> None:
 
     test, soil = summary.pop("_tire_test")
     res = fit_soil(test, ("c", "phi", "K"), start=soil.replace(c=2e3, phi=0.5, K=0.01),
-                   n_starts=4, max_iter=60)
+                   n_starts=4, max_iter=60, soil_type="loam")
     from ..plot.fit import plot_fit
 
     plot_fit(res, test).savefig(os.path.join(out, "fit_test1.png"), dpi=120)
@@ -172,6 +172,8 @@ def _fit(out: str, summary: dict) -> None:
         "r_squared": {q: float(v) for q, v in zip(res.quantities, np.asarray(res.r_squared))},
         "status": res.status_text,
         "identifiability": res.identifiability(),
+        # "converged" is not "describes the data": what the fit cannot claim, in words
+        "plausibility": res.plausibility(),
         "report": res.summary(),
     }
 
@@ -281,6 +283,9 @@ def _report(summary: dict) -> str:
         lines += ["", "3. Soil fitted to that traction test (measured drawbar pull and torque):",
                   f"   {', '.join(parts)}; status {f.get('status')}; R^2 "
                   + ", ".join(f"{q} {v:.3f}" for q, v in r2.items())]
+        notes = f.get("plausibility") or []
+        lines += [f"   not plausible as a loam: {n}" for n in notes] or [
+            "   plausible for a loam (no parameter at a bound or outside the loam ranges)"]
     sw = (summary.get("sweep") or {}).get("summary") or {}
     go = (sw.get("metrics") or {}).get("go")
     if go:
