@@ -99,7 +99,10 @@ def test_the_extra_parameter_changes_every_gear_and_zero_is_bekker(x64):
         stiff = jt.steady_state(BASE.replace(pressure_sinkage=Stiffening(m=3.0)), gear, load, 0.2)
         assert float(a.drawbar_pull) == pytest.approx(float(b.drawbar_pull), rel=1e-7)
         assert float(stiff.sinkage) < 0.97 * float(a.sinkage)  # a stiffer soil sinks less
-        assert np.all(np.asarray(stiff.status) == jt.status.CONVERGED)
+        # the user's shear law drives the same gear: tanh mobilises faster than 1 - exp
+        tanh = jt.steady_state(SOIL.replace(pressure_sinkage=Stiffening(m=3.0)), gear, load, 0.2)
+        assert float(tanh.thrust) > 1.01 * float(stiff.thrust)
+        assert np.all(np.asarray([stiff.status, tanh.status]) == jt.status.CONVERGED)
 
 
 def test_track_equations_on_the_user_laws(x64):
@@ -156,10 +159,13 @@ def test_vehicle_runs_on_the_user_laws():
     plain = run(BASE.replace(pressure_sinkage=Stiffening(m=0.0)))
     default = run(BASE)
     stiff = run(BASE.replace(pressure_sinkage=Stiffening(m=5.0)))
+    both = run(SOIL.replace(pressure_sinkage=Stiffening(m=5.0)))  # the user's shear law too
     np.testing.assert_array_equal(np.asarray(plain.state.x), np.asarray(default.state.x))
     z_plain = float(plain.state.z[-1])
     z_stiff = float(stiff.state.z[-1])
     assert np.isfinite(z_stiff) and z_stiff > z_plain  # the hull rides higher on stiffer soil
+    assert jt.status.describe(both.status) == "converged"
+    assert float(both.state.x[-1]) != float(stiff.state.x[-1])  # the shear law moves it
 
 
 def test_readme_extending_examples_run():
