@@ -1,6 +1,6 @@
 """Plain NumPy/SciPy Wong-Reece wheel model: the reference the benchmarks time jaxterra against.
 
-Written the way a researcher would write it from the formulas in ``DESIGN.md``: the stresses as
+Written the way a researcher would write it from the Wong-Reece formulas: the stresses as
 Python functions of one angle, ``scipy.integrate.quad`` over the two pieces of the contact patch
 (split at the stress peak theta_m), and ``scipy.optimize.brentq`` for the sinkage at which the
 vertical force equals the load. The optional ``limit_pressure`` caps the normal stress at
