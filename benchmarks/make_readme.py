@@ -22,7 +22,7 @@ import sys
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 RESULTS = ROOT / "benchmarks" / "results"
 README = ROOT / "README.md"
-BENCHMARKS = ("steady_state", "vehicle", "fit", "sweep")
+BENCHMARKS = ("steady_state", "vehicle", "fit", "sweep", "steering")
 
 
 def _load(name: str) -> dict | None:

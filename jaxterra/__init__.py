@@ -18,6 +18,7 @@ from .steady import performance_curve as performance_curve
 from .steady import steady_state as steady_state
 from . import contact as contact
 from .contact import ContactModel as ContactModel
+from .contact import Steering as Steering
 from .contact.wong_reece import WongReece as WongReece
 from .contact.wong_reece import wheel_forces as wheel_forces
 from .contact.wong_reece import wong_reece_stresses as wong_reece_stresses

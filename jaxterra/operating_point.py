@@ -31,6 +31,12 @@ class OperatingPoint:
     slip : i [-]
     load : W requested [N]
     status : int32 code from :mod:`jaxterra.status`
+    lateral_force : F_y [N]
+        the soil force along the axle of a steered wheel (``steady_state(..., slip_angle=)``),
+        positive against its side slip; 0 at slip angle 0
+    aligning_moment : M_z [N m]
+        the moment of the lateral stresses about the vertical through the axle, positive when
+        it turns the heading towards the direction of travel; 0 at slip angle 0
     """
 
     sinkage: Any
@@ -45,6 +51,8 @@ class OperatingPoint:
     slip: Any
     load: Any
     status: Any
+    lateral_force: Any = 0.0
+    aligning_moment: Any = 0.0
 
     @property
     def drawbar_pull_coefficient(self):

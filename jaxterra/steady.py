@@ -42,6 +42,7 @@ References
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 
 import jax
@@ -53,6 +54,7 @@ from ._checks import check_range
 from ._math import safe_div, safe_pow
 from .contact import ContactModel, default_model
 from .contact.base import check_inputs, inputs_valid, tractive_efficiency
+from .contact.steering import LATERAL_FIELDS, steered_model
 from .contact.wong_reece import rut_floor
 from .operating_point import OperatingPoint
 from .quadrature import DEFAULT_PATCH_RULE, Rule
@@ -266,6 +268,7 @@ def _solve(soil, gear, load, slip, previous_sinkage, rtol, dynamic, static, rule
         motion_resistance=thrust - dp,
         tractive_efficiency=tractive_efficiency(net, torque, slip_s, gear.radius),
     )
+    fields.update({k: getattr(forces, k) for k in LATERAL_FIELDS if hasattr(forces, k)})
     finite = jnp.ones(shape, bool)
     for v in fields.values():
         finite = finite & jnp.isfinite(v)
@@ -273,6 +276,8 @@ def _solve(soil, gear, load, slip, previous_sinkage, rtol, dynamic, static, rule
     keep = valid & in_contact & finite
     out = {k: jnp.broadcast_to(jnp.where(keep, v, 0.0), shape).astype(dtype)
            for k, v in fields.items()}
+    for k in LATERAL_FIELDS:  # a planar model: no lateral force, no aligning moment
+        out.setdefault(k, jnp.zeros(shape, dtype))
     return OperatingPoint(
         **out,
         slip=jnp.broadcast_to(slip, shape),
@@ -298,6 +303,19 @@ def _curve_jit(soil, gear, load, slips, previous_sinkage, rtol, dynamic, slope, 
         return _solve(soil, gear, load, s, previous_sinkage, rtol, dynamic, static, rule,
                       newton_steps, method, slope)
     return jax.vmap(one, out_axes=-1)(jnp.asarray(slips))
+
+
+@functools.partial(jax.jit, static_argnames=_STATIC)
+def _grid_jit(soil, gear, load, slips, slip_angles, previous_sinkage, rtol, dynamic, slope, *,
+              static, rule, newton_steps, method):
+    """Points on the (slip, slip angle) grid of a steered model: S + (len(slips), len(betas))."""
+    def one(s, b):
+        dyn, st = _partition(dataclasses.replace(_combine(dynamic, static), slip_angle=b))
+        return _solve(soil, gear, load, s, previous_sinkage, rtol, dyn, st, rule, newton_steps,
+                      method, slope)
+    row = jax.vmap(one, in_axes=(None, 0), out_axes=-1)
+    return jax.vmap(row, in_axes=(0, None), out_axes=-2)(jnp.asarray(slips),
+                                                          jnp.asarray(slip_angles))
 
 
 def _floats(tree):
@@ -338,7 +356,7 @@ def _validate(load, slip, previous_sinkage, slope=None, newton_steps=1):
 def steady_state(soil, gear, load, slip, *, distribution=None,
                  rule: Rule = DEFAULT_PATCH_RULE, newton_steps: int = DEFAULT_NEWTON_STEPS,
                  method: str = "secant", previous_sinkage=None,
-                 rtol=DEFAULT_RTOL, slope=None) -> OperatingPoint:
+                 rtol=DEFAULT_RTOL, slope=None, slip_angle=None) -> OperatingPoint:
     """Steady-state operating point of a wheel, tire or track at a given load and slip.
 
     Parameters
@@ -365,6 +383,13 @@ def steady_state(soil, gear, load, slip, *, distribution=None,
     slope : alpha [rad], ``|alpha|`` < pi/2, uphill positive (``None``: level ground). The soil
         carries the normal load W cos(alpha); the returned ``drawbar_pull`` is what is left
         after the grade resistance W sin(alpha), ``vertical_force`` the soil's normal reaction
+    slip_angle : optional beta [rad], ``|beta|`` < pi/2: the angle from the wheel's heading to
+        its velocity (steering, side slip). The wheel or tire in three dimensions,
+        :class:`jaxterra.contact.steering.Steering` (Ishigami et al. 2007) on the patch of
+        ``distribution`` (a :class:`jaxterra.contact.WongReece`, or a ``Steering`` for its
+        bulldozing parameters); ``slip`` is then the longitudinal slip, v_x = r omega (1 - i),
+        and the result's ``lateral_force`` and ``aligning_moment`` are set. ``None`` (default):
+        planar; a concrete beta = 0 is the planar solve bit for bit
 
     Returns
     -------
@@ -377,9 +402,11 @@ def steady_state(soil, gear, load, slip, *, distribution=None,
     Raises
     ------
     ValueError
-        for concrete load <= 0 or not finite, or slip outside [-1, 1].
+        for concrete load <= 0 or not finite, slip outside [-1, 1] or
+        ``|slip_angle|`` >= pi/2.
     """
     model = _model(gear, distribution)
+    model, slip = steered_model("steady_state", model, slip, slip_angle, previous_sinkage)
     if getattr(model, "closed_form", False):
         return model.steady_state(soil, gear, load, slip, slope=slope)
     _validate(load, slip, previous_sinkage, slope, newton_steps)
@@ -393,24 +420,33 @@ def steady_state(soil, gear, load, slip, *, distribution=None,
 def performance_curve(soil, gear, load, slips, *, distribution=None,
                       rule: Rule = DEFAULT_PATCH_RULE, newton_steps: int = DEFAULT_NEWTON_STEPS,
                       method: str = "secant", previous_sinkage=None,
-                      rtol=DEFAULT_RTOL, slope=None) -> OperatingPoint:
+                      rtol=DEFAULT_RTOL, slope=None, slip_angle=None) -> OperatingPoint:
     """Operating points against slip: :func:`steady_state` vmapped over a trailing slip axis.
 
     Parameters are those of :func:`steady_state`, with ``slips`` a 1-D array of slips [-]; every
     field of the result has shape S + (len(slips),), S the broadcast shape of the other inputs.
-    ``result.drawbar_pull_coefficient`` is DP/W against slip.
+    ``result.drawbar_pull_coefficient`` is DP/W against slip. A 1-D ``slip_angle`` [rad]
+    gives the grid over (slip, slip angle): fields of shape S + (len(slips), len(slip_angle)).
     """
     slips = jnp.asarray(slips) if not hasattr(slips, "shape") else slips
     if jnp.ndim(slips) != 1:
         raise ValueError(f"performance_curve slips must be a 1-D array; got shape "
                          f"{jnp.shape(slips)}")
     model = _model(gear, distribution)
+    grid = slip_angle is not None and jnp.ndim(slip_angle) == 1
+    model, _ = steered_model("performance_curve", model, 0.0, slip_angle, previous_sinkage,
+                             planar_at_zero=not grid)
     if getattr(model, "closed_form", False):
         return jax.vmap(lambda s: model.steady_state(soil, gear, load, s, slope=slope),
                         out_axes=-1)(slips)
     _validate(load, slips, previous_sinkage, slope, newton_steps)
     check_inputs("performance_curve", soil, gear)
     dynamic, static = _partition(model)
+    if grid:
+        return _grid_jit(_floats(soil), _floats(gear), _floats(load), slips,
+                         jnp.asarray(slip_angle), _floats(previous_sinkage), rtol, dynamic,
+                         _floats(slope), static=static, rule=rule,
+                         newton_steps=newton_steps, method=_method(method))
     return _curve_jit(_floats(soil), _floats(gear), _floats(load), slips,
                       _floats(previous_sinkage), rtol, dynamic, _floats(slope), static=static,
                       rule=rule, newton_steps=newton_steps, method=_method(method))

@@ -7,6 +7,8 @@
                                 in :mod:`~jaxterra.contact.flat_zone`)
 :class:`Miszklevitz`            Miszklevitz's parabolic stresses, also the vehicle's wheel
                                 contact (:mod:`~jaxterra.contact.miszklevitz`)
+:class:`Steering`               the wheel at a slip angle: lateral force, aligning moment
+                                (:mod:`~jaxterra.contact.steering`)
 :class:`TrackModel`             the track equations (:mod:`~jaxterra.contact.track`)
 =============================== ====================================================
 
@@ -18,11 +20,12 @@ from __future__ import annotations
 from ..gear import FlexibleTire, RigidWheel, Track
 from .base import ContactModel
 from .miszklevitz import Miszklevitz
+from .steering import Steering
 from .track import TrackModel
 from .wong_reece import WongReece
 
-__all__ = ["ContactModel", "WongReece", "Miszklevitz", "TrackModel", "DEFAULT_MODELS",
-           "default_model"]
+__all__ = ["ContactModel", "WongReece", "Miszklevitz", "Steering", "TrackModel",
+           "DEFAULT_MODELS", "default_model"]
 
 #: running-gear type -> its default contact model (the only registry of gear types)
 DEFAULT_MODELS = {RigidWheel: WongReece(), FlexibleTire: WongReece(), Track: TrackModel()}

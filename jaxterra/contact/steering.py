@@ -1,60 +1,68 @@
 """A wheel in three dimensions: slip i and slip angle beta (steering, side slip).
 
-After Ishigami, Miwa, Nagatani and Yoshida [1] (the same patch, stresses and angles as
-:mod:`jaxterra.contact.wong_reece`, angles theta from the downward vertical, positive forward;
-the wheel's heading is x, its axle y; the wheel centre moves at v_x = r omega (1 - i) along its
-heading and v_y = v_x tan beta across it):
+After Ishigami, Miwa, Nagatani and Yoshida [1]_, on the patch, stresses and angles of
+:mod:`jaxterra.contact.wong_reece` (angles theta from the downward vertical, positive forward).
+The wheel's heading is x, its axle y; its centre moves at v_x = r omega (1 - i) along the
+heading and v_y = v_x tan beta across it, so a point of the rim that entered the soil at
+theta1 has been displaced, relative to the soil, by::
 
-- longitudinal shear displacement ([1] eq. 7, the planar one)
-  j_x = r [(theta1 - theta) - (1 - i)(sin theta1 - sin theta)];
-- lateral shear displacement ([1] eq. 8) j_y = r (1 - i)(theta1 - theta) tan beta;
-- the shear stress from the soil's shear law on the resultant displacement
-  j = sqrt(j_x^2 + j_y^2), tau = ``soil.shear(soil, sigma, j)``, split in proportion:
-  tau_x = tau j_x / j, tau_y = tau j_y / j (the isotropic form of Jia et al. [3]; 0 at j = 0);
-- normal stress sigma: the soil's pressure-sinkage law on the Wong-Reece patch, unchanged;
-- side bulldozing on the flank pushed into the soil ([1] eqs. 14-16, after Hegedus [2]): a
-  blade of depth h(theta) = r (cos theta - cos theta1) resists with, per unit length,
+    j_x = r [(theta1 - theta) - (1 - i)(sin theta1 - sin theta)]                         (1)
+    j_y = r (1 - i)(theta1 - theta) tan beta                                             (2)
 
-      R_b(h) = D1 (c h + D2 gamma h^2 / 2),
-      D1 = cot X_c + tan(X_c + phi),  D2 = cot X_c + cot^2 X_c / cot phi,  X_c = 45 deg - phi/2,
+Eq. (1) is the planar shear displacement, eq. (2) v_y times the time in contact,
+(theta1 - theta) / omega. The soil's shear law acts on the resultant, along it (an isotropic soil)::
 
-  gamma = ``Soil.unit_weight`` [N/m^3], over the flank element (r - h cos theta) d theta. Its
-  mobilisation is a documented addition here: [1] applies the full R_b whenever beta != 0
-  (a jump at beta = 0); here R_b is mobilised with the flank's own lateral displacement as the
-  shear stress is, m = 1 - exp(-|j_y| / K_b) (the odd Janosi-Hanamoto factor,
-  :func:`jaxterra.laws.shear.mobilised`), so F_y is smooth and odd in beta and K_b -> 0
-  recovers [1]. ``bulldozing_factor`` scales R_b (1: Hegedus' passive-pressure form);
-- side-slip sinkage, a documented addition (``side_sinkage`` S_y, 0 by default: [1] as
-  written): the normal stress of the soil's pressure-sinkage law is divided by
-  1 + S_y |tan beta|, tan beta = v_y / v_x the side-slip velocity over the forward one, so a
-  wheel sliding sideways sinks deeper at the same load (as the longitudinal slip-sinkage ratios
-  of Lyasko and Ding do for slip i); the flank then bulldozes deeper;
-- resultants ([1] eqs. 10-13, rigid wheel), over [theta2, theta1]:
+    j = sqrt(j_x^2 + j_y^2),  tau = soil.shear(soil, sigma, j),
+    tau_x = tau j_x / j,  tau_y = tau j_y / j   (0 at j = 0)                             (3)
 
-      F_x = r b ∫ (tau_x cos theta - sigma sin theta)      (drawbar pull)
-      F_y = ∫ [r b tau_y + m R_b (r - h cos theta)]          (lateral force)
-      F_z = r b ∫ (tau_x sin theta + sigma cos theta)      (vertical force)
-      T   = r^2 b ∫ tau_x                                  (driving torque)
-      M_z = -∫ r sin theta [r b tau_y + m R_b (r - h cos theta)]   (self-aligning moment)
+The normal stress sigma is the soil's pressure-sinkage law on the Wong-Reece patch, divided by
+a side-slip sinkage factor (an addition to [1]_; S_y = ``side_sinkage``, 0 by default)::
 
-  F_y > 0 for beta > 0 (it opposes the side slip); M_z is the moment about the vertical axis
-  through the axle, positive when it turns the heading toward the direction of travel (reduces
-  |beta|): a lateral force acting ahead of the axle (theta > 0) gives M_z < 0.
+    sigma = p(z(theta)) / (1 + S_y |tan beta|)                                           (4)
 
-At beta = 0, j_y = 0 and every planar force is the Wong-Reece one bit for bit (j = |j_x| and
-the shear law is odd). For a flexible tire the same displacements hold on the flat zone (the
-tread moves at the rim speed) and the flank depth is capped at the flat zone's. A second pass
-on a rut is not supported with a slip angle.
+tan beta = v_y / v_x: a wheel sliding sideways sinks deeper at the same load, as the
+longitudinal slip-sinkage laws (Lyasko, Ding) make it do with slip i; its flank then
+bulldozes deeper. The flank pushed into the soil (the side the wheel slides towards) meets the
+side bulldozing resistance of [1]_ after Hegedus [2]_: a blade of depth
+h(theta) = r (cos theta - cos theta1) resists with, per unit length::
+
+    R_b(h) = D1 (c h + D2 gamma h^2 / 2),                                                (5)
+    D1 = cot X_c + tan(X_c + phi),  D2 = cot X_c + cot^2 X_c / cot phi,  X_c = pi/4 - phi/2,
+
+gamma = ``Soil.unit_weight`` [N/m^3], acting over the flank element (r - h cos theta) d theta
+as in [1]_, which applies the full R_b whenever beta != 0 (a jump at beta = 0); here it is
+mobilised by the flank's own lateral displacement, as the shear stress is (a second addition,
+smooth and odd in beta; K_b = ``bulldozing_modulus``, K_b -> 0 recovers [1]_; the factor is
+:func:`jaxterra.laws.shear.mobilised`)::
+
+    m = sign(j_y) (1 - exp(-|j_y| / K_b))                                               (6)
+
+and ``bulldozing_factor`` f_b multiplies R_b (1: the form of [1]_). Over [theta2, theta1]::
+
+    F_x = r b ∫ (tau_x cos theta - sigma sin theta) d theta           (drawbar pull)     (7)
+    F_z = r b ∫ (tau_x sin theta + sigma cos theta) d theta           (vertical force)
+    T   = r^2 b ∫ tau_x d theta                                       (driving torque)
+    F_y = ∫ [r b tau_y + f_b m R_b (r - h cos theta)] d theta         (lateral force)    (8)
+    M_z = -∫ r sin theta [r b tau_y + f_b m R_b (r - h cos theta)] d theta               (9)
+
+F_y > 0 for beta > 0 (it opposes the side slip); M_z (9) is the moment about the vertical
+through the axle, positive when it turns the heading toward the direction of travel (reduces
+``|beta|``): a lateral force acting ahead of the axle (theta > 0) gives M_z < 0.
+
+At beta = 0, j_y = 0 and (3) evaluates the shear law at j_x itself, so every planar force is
+the Wong-Reece one (:func:`jaxterra.steady_state` with a concrete beta = 0 runs the planar
+solve itself, bit for bit). For a flexible tire (1)-(2) hold on the flat zone too (the tread
+moves at the rim speed) and the flank depth is capped at the flat zone's. A second pass on a
+rut is not supported with a slip angle.
 
 References
 ----------
 .. [1] Ishigami, G., Miwa, A., Nagatani, K. and Yoshida, K. (2007). Terramechanics-based model
        for steering maneuver of planetary exploration rovers on loose deformable terrain.
-       J. Field Robotics 24(3), 233-250 (eqs. 7-16).
-.. [2] Hegedus, E. (1960). A simplified method for the determination of bulldozing resistance.
-       Land Locomotion Research Laboratory, Report 61, US Army Tank-Automotive Command.
-.. [3] Jia, Z., Smith, W. and Peng, H. (2011). Fast analytical models of wheeled locomotion in
-       deformable terrain for mobile robots. Proc. IEEE ICRA, 3390-3395.
+       J. Field Robotics 24(3), 233-250.
+.. [2] Hegedus, E. (1960). A simplified method for the determination of bulldozing
+       resistance. Land Locomotion Research Laboratory, US Army Tank-Automotive Command,
+       Report 61 (the form of eq. 5 as quoted and used by [1]_).
 """
 
 from __future__ import annotations
@@ -91,9 +99,10 @@ class SteeredForces(WheelForces):
 
     Attributes
     ----------
-    lateral_force : F_y, soil force along the axle [N], > 0 opposing the side slip (beta > 0)
-    aligning_moment : M_z, moment about the vertical through the axle [N m], > 0 when it
-        reduces |beta|
+    lateral_force : F_y [N]
+        the soil force along the axle, positive against the side slip (beta > 0)
+    aligning_moment : M_z [N m]
+        the moment about the vertical through the axle, positive when it reduces ``|beta|``
     """
 
     lateral_force: Any = 0.0
@@ -101,7 +110,7 @@ class SteeredForces(WheelForces):
 
 
 def hegedus_coefficients(phi):
-    """Hegedus' bulldozing coefficients (D1, D2) [-] at the friction angle phi [rad] ([1] eq. 16):
+    """Hegedus' bulldozing coefficients (D1, D2) [-] at the friction angle phi [rad] (eq. 5):
     D1 = cot X_c + tan(X_c + phi), D2 = cot X_c + cot^2 X_c / cot phi, X_c = pi/4 - phi/2."""
     xc = 0.25 * math.pi - 0.5 * phi
     cot_xc = 1.0 / jnp.tan(xc)
@@ -111,7 +120,7 @@ def hegedus_coefficients(phi):
 
 
 def bulldozing_resistance(soil, depth):
-    """R_b = D1 (c h + D2 gamma h^2 / 2) [N/m] of a blade of depth h [m] ([1] eq. 15),
+    """R_b = D1 (c h + D2 gamma h^2 / 2) [N/m] of a blade of depth h [m] (eq. 5),
     c [Pa], phi and gamma = ``soil.unit_weight`` [N/m^3] of the soil."""
     d1, d2 = hegedus_coefficients(soil.phi)
     h = jnp.maximum(depth, 0.0)
@@ -144,7 +153,7 @@ class Steering(ContactModel):
     bulldozing_factor : multiplier of Hegedus' R_b [-] (1 by default; 0 switches it off)
     bulldozing_modulus : K_b [m], the flank's lateral displacement that mobilises
         1 - 1/e of R_b (default 5 mm)
-    side_sinkage : S_y [-], >= 0: sigma = p(z) / (1 + S_y |tan beta|) (default 0)
+    side_sinkage : S_y [-], >= 0: sigma = p(z) / (1 + S_y ``|tan beta|``) (default 0)
     """
 
     slip_angle: Any = 0.0
@@ -255,7 +264,7 @@ def steered_model(owner: str, model, slip, slip_angle, previous_sinkage=None, *,
     ``slip`` broadcast against beta and the model's array parameters (the solve's batch
     shape). With ``planar_at_zero``, a concrete beta that is 0 everywhere gives the planar
     model itself (the planar solve bit for bit). ``ValueError`` for a concrete
-    |beta| >= pi/2, a track, a second pass on a rut or another contact model.
+    ``|beta|`` >= pi/2, a track, a second pass on a rut or another contact model.
     """
     if slip_angle is None:
         return model, slip

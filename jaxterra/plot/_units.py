@@ -43,6 +43,7 @@ UNITS: dict[str, tuple[str, str]] = {
     "go": ("bool", "peak DP/W > sin(slope)"),
     "required_slip": ("-", "slip needed to hold the slope (empty where no-go)"),
     "speed_made_good": ("m/s", "v_max (1 - i*) where go, else 0"),
+    "side_slope_capacity": ("rad", "steepest side slope held at each slip"),
     "status": ("", "jaxterra.status of the solve"),
 }
 

@@ -22,6 +22,9 @@ Definitions (W the vehicle weight carried by the running gear [N], alpha the slo
   slope at the wheel's free-rolling speed v_max = omega r (``speed``), slowed by the slip needed
   to climb;
 * ``sinkage`` [m], ``tractive_efficiency`` [-] and ``torque`` [N m] at each of ``slips``;
+* ``side_slope_capacity`` [rad] at each of ``slips`` (wheels and tires): the steepest side slope
+  the running gear holds with the weight W, crabbing at most ``max_slip_angle``
+  (:func:`side_slope_capacity`; the sample's ``slope`` does not enter it);
 * ``status``: the worst (largest) :mod:`jaxterra.status` code of all the sample's solves;
   ``INVALID`` where a sampled input lies outside its valid domain (e.g. a normal distribution
   that drew a negative cohesion): those samples are computed on a placeholder soil and are
@@ -83,6 +86,7 @@ METRICS = {
     "go": ("[bool]", "peak DP/W > sin(slope)", False),
     "required_slip": ("[-]", "slip needed to climb the slope (1 if no-go)", False),
     "speed_made_good": ("[m/s]", "v_max (1 - i*) where go, else 0", False),
+    "side_slope_capacity": ("[rad]", "steepest side slope held at each slip", True),
 }
 _PEAK_METRICS = ("peak_drawbar_pull_coefficient", "peak_slip", "go", "required_slip",
                  "speed_made_good")
@@ -184,6 +188,7 @@ class Mobility:
     soil : a template :class:`~jaxterra.Soil` with scalar leaves, or None (module docstring):
         its laws, and its values of the soil fields and law parameters the sweep does not
         sample; with a template no soil field is required of the samples
+    max_slip_angle : the largest slip angle [rad] in (0, pi/2) of ``side_slope_capacity``
     """
 
     gear: str = "rigid_wheel"
@@ -194,6 +199,7 @@ class Mobility:
     go_smoothing: float = 0.01
     steady_state_options: tuple[tuple[str, Any], ...] = ()
     soil: Any = None
+    max_slip_angle: float = math.radians(30.0)
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "slips", tuple(float(s) for s in self.slips))
@@ -218,6 +224,8 @@ class Mobility:
         check_range("Mobility", "speed", self.speed, lo=0.0, lo_open=True, unit="[m/s]")
         check_range("Mobility", "go_smoothing", self.go_smoothing, lo=0.0, lo_open=True,
                     unit="[-]")
+        check_range("Mobility", "max_slip_angle", self.max_slip_angle, lo=0.0,
+                    hi=0.5 * math.pi, lo_open=True, hi_open=True, unit="[rad]")
 
     def _check_metrics(self) -> None:
         if not self.metrics:
@@ -238,7 +246,8 @@ class Mobility:
         # the dataclass form; ``soil`` only when given (the fingerprint of a sweep on the
         # plain soil is the same as before templates existed)
         shown = [f.name for f in dataclasses.fields(self)
-                 if f.name != "soil" or self.soil is not None]
+                 if (f.name != "soil" or self.soil is not None)
+                 and (f.name != "max_slip_angle" or "side_slope_capacity" in self.metrics)]
         return f"Mobility({', '.join(f'{n}={getattr(self, n)!r}' for n in shown)})"
 
     # ------------------------------------------------------------------ protocol
@@ -311,6 +320,9 @@ class Mobility:
         out: dict[str, Any] = {}
         per_slip = {"drawbar_pull_coefficient": dpw, "sinkage": op.sinkage,
                     "tractive_efficiency": op.tractive_efficiency, "torque": op.torque}
+        if "side_slope_capacity" in self.metrics:
+            per_slip["side_slope_capacity"] = jax.vmap(lambda s: side_slope_capacity(
+                soil, gear, weight, s, max_slip_angle=self.max_slip_angle, **opts))(slip_arr[:ns])
         for m in self.metrics:
             if METRICS[m][2]:
                 out[m] = per_slip[m][:ns]

@@ -28,7 +28,7 @@ __all__ = ["spec_fields"]
 
 _TOP = {"n_samples", "seed", "chunk_size", "soil", "correlation", "gear", "load", "slope",
         "slips", "peak_slips", "speed", "metrics", "go_smoothing", "steady_state",
-        "description"}
+        "max_slip_angle", "description"}
 _REQUIRED_SOIL = ("c", "phi", "k_c", "k_phi", "n", "K")
 _STEADY_OPTIONS = ("rule", "newton_steps", "rtol")
 
@@ -172,9 +172,13 @@ def _model(config, gtype, soil) -> Mobility:
     if not isinstance(ss, dict):
         raise ValueError("steady_state must be an object of keyword options")
     opts = tuple(sorted((k, _steady_option(k, v)) for k, v in ss.items()))
+    extra = {}
+    if "max_slip_angle" in config:  # [rad], for the side_slope_capacity metric
+        extra["max_slip_angle"] = _float("max_slip_angle", config["max_slip_angle"], lo=0.0,
+                                         hi=1.5, lo_open=True, unit="[rad]")
     return Mobility(gear=gtype, slips=slips, peak_slips=peak, speed=speed,
                     metrics=tuple(metrics), go_smoothing=smoothing, steady_state_options=opts,
-                    soil=soil)
+                    soil=soil, **extra)
 
 
 def spec_fields(config: dict[str, Any], *, soil=None) -> dict[str, Any]:
