@@ -27,3 +27,14 @@ def test_generated_sections_are_current():
     res = subprocess.run([sys.executable, str(ROOT / "benchmarks" / "make_readme.py"), "--check"],
                          capture_output=True, text=True)
     assert res.returncode == 0, res.stderr
+
+
+def test_tour_first_example_runs():
+    text = (ROOT / "README.md").read_text()
+    tour = text[text.index("## A short tour"):]
+    block = re.search(r"```python\n(.*?)```", tour, re.S).group(1)
+    ns: dict = {}
+    exec(block, ns)  # noqa: S102 - the README's own example
+    assert ns["jt"].status.describe(ns["op"].status) == "converged"
+    assert float(ns["uphill"].drawbar_pull) < float(ns["op"].drawbar_pull)
+    assert float(ns["steered"].lateral_force) > 0
