@@ -30,7 +30,8 @@ SOIL = Soil(C, PHI, KC, KPHI, N, K)
 
 
 def ref_tire(limit, slip, load=LOAD, n=N):
-    """(rut depth, z_TH, W, DP, T) of the capped Wong-Reece tire, by quad + brentq."""
+    """(rut depth, z_TH, W, DP, T) of the capped Wong-Reece tire, by quad + brentq (its flat
+    zone horizontal)."""
     k = KC / B + KPHI
 
     def stress(t, z):
@@ -47,17 +48,32 @@ def ref_tire(limit, slip, load=LOAD, n=N):
         lo = min(max(t, tb), tf)
         j -= R * ((tf - lo) - (math.sin(tf) - math.sin(lo)))
         mob = 1 - math.exp(-j / K) if j >= 0 else math.exp(j / K) - 1
-        return sigma, (C + sigma * math.tan(PHI)) * mob
+        # on the flat zone the tread is horizontal: pressure vertical, shear horizontal
+        sine = 0.0 if tb < t < tf else math.sin(t)
+        return sigma, (C + sigma * math.tan(PHI)) * mob, sine
 
     def forces(z):
         t1 = math.acos(1 - z / R)
         tm = (0.43 + 0.32 * slip) * t1
+        zp = (limit / k) ** (1 / n)
+        x = math.cos(t1) + zp / R
+        tf = min(max(math.acos(x) if x < 1 else 0.0, tm), t1)
+        tb = (t1 - tf) / (t1 - tm) * tm
+        edges = sorted({0.0, tb, tm, tf, t1})  # the flat zone's edges are kinks too
 
         def integ(f):
             return sum(quad(f, a, b, epsabs=1e-7, epsrel=1e-11, limit=400)[0]
-                       for a, b in ((0, tm), (tm, t1)))
-        W = R * B * integ(lambda t: stress(t, z)[0] * math.cos(t) + stress(t, z)[1] * math.sin(t))
-        DP = R * B * integ(lambda t: stress(t, z)[1] * math.cos(t) - stress(t, z)[0] * math.sin(t))
+                       for a, b in zip(edges[:-1], edges[1:]) if b > a)
+        def w_of(t):
+            s_, tau, sine = stress(t, z)
+            return s_ * math.cos(t) + tau * sine
+
+        def dp_of(t):
+            s_, tau, sine = stress(t, z)
+            return tau * math.cos(t) - s_ * sine
+
+        W = R * B * integ(w_of)
+        DP = R * B * integ(dp_of)
         T = R * R * B * integ(lambda t: stress(t, z)[1])
         return W, DP, T
 
@@ -107,10 +123,13 @@ def test_flat_zone_appears_at_low_pressure():
 
 
 def test_sinkage_falls_with_pressure():
-    pressures = jnp.array([2e4, 3e4, 4e4, 6e4, 1e5, 1e6])
+    pressures = jnp.array([3e4, 4e4, 6e4, 1e5, 1e6])
     op = steady_state(SOIL, FlexibleTire(R, B, pressures, 0.0), LOAD, 0.2)
     z = np.asarray(op.sinkage)
     assert np.all(np.asarray(op.status) == status.CONVERGED)
+    # too soft to carry the load on the flat zone ahead of the rim's bottom: buried, and said
+    too_soft = steady_state(SOIL, FlexibleTire(R, B, 2e4, 0.0), LOAD, 0.2)
+    assert status.describe(too_soft.status) == "buried"  # P' b r = 2.4 kN < 3 kN
     assert np.all(np.diff(z) >= 0) and z[0] < 0.5 * z[-1]
     rigid = steady_state(SOIL, RigidWheel(R, B), LOAD, 0.2)
     assert z[-1] == pytest.approx(float(rigid.sinkage), rel=1e-10)  # 1 MPa: no flat zone
@@ -161,3 +180,22 @@ def test_wong_reece_forces_accepts_tire():
     f = WongReece().forces(SOIL, FlexibleTire(R, B, 3e4, 0.0), 0.1, 0.2)
     g = WongReece().forces(SOIL, RigidWheel(R, B), 0.1, 0.2)
     assert 0 < float(f.vertical_force) < float(g.vertical_force)
+
+
+def test_softer_tire_pulls_more_on_soft_soil():
+    """LETE sand, 6 kN, 20 % slip, r 0.45 m, b 0.3 m: as inflation falls from 300 to 70 kPa the
+    tire's flat zone grows, its rut and motion resistance fall and its drawbar pull rises; at
+    very high inflation it is the rigid wheel."""
+    from jaxterra import catalogue
+
+    sand = catalogue.soil("lete_sand", K=0.0127)
+    pressures = jnp.array([300e3, 200e3, 150e3, 100e3, 70e3])
+    op = steady_state(sand, FlexibleTire(0.45, 0.3, pressures), 6e3, 0.2)
+    assert np.all(np.asarray(op.status) == status.CONVERGED)
+    dpw = np.asarray(op.drawbar_pull) / 6e3
+    assert np.all(np.diff(dpw) > 0), dpw
+    assert np.all(np.diff(np.asarray(op.sinkage)) < 0)
+    assert np.all(np.diff(np.asarray(op.motion_resistance)) < 0)
+    rigid = steady_state(sand, RigidWheel(0.45, 0.3), 6e3, 0.2)
+    stiff = steady_state(sand, FlexibleTire(0.45, 0.3, 1e9), 6e3, 0.2)
+    assert float(stiff.drawbar_pull) == pytest.approx(float(rigid.drawbar_pull), rel=1e-10)

@@ -17,14 +17,20 @@ pressure, not the load).
 On the Wong-Reece patch (stress peak at theta_m = (c1 + c2 i) theta1) the flat zone is the angular
 interval [theta_b, theta_f] around theta_m where the rigid stress exceeds P': theta_f in front,
 where the rim's local sinkage r (cos theta - cos theta1) equals z_P, and theta_b behind, at the
-rear angle whose equivalent front angle is theta_f. Stresses are integrated over the undeflected
-rim: for a uniform pressure the arc and its chord have the same resultant,
-2 b r P' sin((theta_f - theta_b)/2), normal to the chord at the zone's centre angle (eqs. 67-69 of
-[1]_), so this is exact for the normal force of the zone; the shear in the zone uses sigma = P'
-in the Janosi-Hanamoto law (eqs. 81-85 of [1]_) and its small eccentricity (about 1 degree in
-[1]_) is neglected, as there. On the flat zone the tread moves along the chord, so the shear
+rear angle whose equivalent front angle is theta_f. The shear in the zone uses sigma = P' in the
+soil's shear law (eqs. 81-85 of [1]_). On the flat zone the tread moves along the chord, so the shear
 displacement grows as under a track, dj = i dx = i r cos(theta) dtheta, not as on the rim,
 r [1 - (1 - i) cos(theta)] dtheta: at zero slip the flat zone adds no shear displacement.
+
+The flat zone is the tread pressed flat on the soil it has compacted to z_P, so it lies
+horizontal: its pressure P' acts vertically and its shear horizontally (on the zone the rim's
+radial projections lose their sine terms, :func:`jaxterra.contact.wong_reece.tread_sine`). A
+softer tire has a longer flat zone, a shallower rut, less motion resistance and more drawbar
+pull on soft soil, the known inflation-pressure trend (``tests/test_tire.py``: LETE sand, 6 kN,
+20 % slip, DP/W 0.24 at 300 kPa to 0.50 at 70 kPa). Like the rigid patch it ends at the exit
+angle (0 by default): the zone lies ahead of the rim's bottom, so it carries at most
+P' b r sin(theta1); a tire too soft to carry its load there sinks to its radius and is
+reported BURIED.
 
 At very high inflation z_P exceeds every local sinkage, the flat zone is empty and the tire is
 exactly the rigid wheel.

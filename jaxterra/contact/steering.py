@@ -235,6 +235,8 @@ def steered_forces(model: Steering, soil, gear, sinkage, slip, rule: Rule = DEFA
     jy = p.radius * lat * (p.theta1 - x)
     tau_x, tau_y = _split_shear(soil, sigma, jx, jy)
     rb = p.radius * p.width
+    sx_rim = sx
+    sx = _wr.tread_sine(p, x, sx)  # a tire's flat zone is horizontal
     W = jnp.sum(w * (sigma * cx + tau_x * sx), axis=0)
     if not need_all:
         return rb * W
@@ -246,7 +248,7 @@ def steered_forces(model: Steering, soil, gear, sinkage, slip, rule: Rule = DEFA
              * mobilised(jy / model.bulldozing_modulus) * (p.radius - h * cx))
     side = rb * tau_y + flank  # lateral force per radian of patch [N/rad]
     Fy = jnp.sum(w * side, axis=0)
-    Mz = -p.radius * jnp.sum(w * side * sx, axis=0)
+    Mz = -p.radius * jnp.sum(w * side * sx_rim, axis=0)  # arm: the rim point's position
     shape = jnp.shape(p.theta1)
     return SteeredForces(vertical_force=rb * W, drawbar_pull=rb * DP, torque=rb * p.radius * T,
                          thrust=rb * H, entry_angle=p.theta1,

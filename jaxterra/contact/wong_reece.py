@@ -291,9 +291,25 @@ def _on_nodes(p: _Patch, rule: Rule, split_reversal: bool, fn=None):
     return x, w, cx, sx, vx, out
 
 
+def tread_sine(p: _Patch, x, sx):
+    """sin theta where the contact is the rim, 0 on a tire's flat zone (nodes x).
+
+    The flat zone is the tread pressed flat on the soil it compacted to z_P: it lies
+    horizontal, so its pressure P' acts vertically and its shear horizontally. The rim's
+    radial projections r (sigma cos - tau sin, ...) d theta then lose their sine terms there:
+    per unit length dx = r cos theta d theta of the horizontal tread, W = b P' dx, and the
+    shear adds b tau dx to the drawbar pull and nothing to W.
+    """
+    if p.flat_front is None:
+        return sx
+    flat = (x > _e(p.flat_back)) & (x < _e(p.flat_front))
+    return jnp.where(flat, 0.0, sx)
+
+
 def _integrate(p: _Patch, rule: Rule, need_all: bool = True, split_reversal: bool = True):
     """r b ∫ ... over the patch: returns (W, DP, T, thrust)."""
-    _, w, cx, sx, _, (sigma, tau) = _on_nodes(p, rule, split_reversal)
+    x, w, cx, sx, _, (sigma, tau) = _on_nodes(p, rule, split_reversal)
+    sx = tread_sine(p, x, sx)
     W = jnp.sum(w * (sigma * cx + tau * sx), axis=0)
     DP = T = H = 0.0
     if need_all:
