@@ -78,3 +78,21 @@ def test_malformed_csv_exits_non_zero_naming_line_and_column(tmp_path):
     assert r.returncode == 2
     assert "line 3" in r.stderr and "column 'drawbar_pull'" in r.stderr and "bad.csv" in r.stderr
     assert "Traceback" not in r.stderr
+
+
+def test_fit_bounds_priors_and_soil_type_in_process(measured, tmp_path, capsys):
+    from jaxterra.cli import main
+
+    path, soil = measured  # true phi 0.55 rad
+    out = tmp_path / "b.json"
+    base = ["fit", str(path), "--wheel", "0.3", "0.15", "--start", "dry_sand", "--K", "0.02",
+            "--free", "phi", "--soil-type", "dry sand", "--json-out", str(out)]
+    assert main(base + ["--bound", "phi=0.40,0.50"]) in (0, 1)
+    phi = json.loads(out.read_text())["parameters"]["phi"]
+    assert phi["at_bound"] and phi["value"] is None  # the truth lies beyond the bound: said so
+    assert "at a bound" in capsys.readouterr().out
+    assert main(base + ["--prior", "phi=0.45,0.01"]) in (0, 1)
+    phi = json.loads(out.read_text())["parameters"]["phi"]["value"]
+    assert 0.45 < phi < 0.55  # pulled from the data's 0.55 toward the prior's 0.45
+    assert main(base + ["--bound", "c=0,1"]) == 2  # c is not fitted
+    assert "--bound c: not a fitted parameter" in capsys.readouterr().err

@@ -81,10 +81,37 @@ def add_parser(subparsers) -> None:
                    help="iteration limit, >= 1 (default 100)")
     p.add_argument("--starts", type=bounded(int, 1, 1024), default=1,
                    help="number of (vmapped) starts, 1 to 1024 (default 1)")
+    p.add_argument("--soil-type", default="",
+                   help="declared soil type for the plausibility report (e.g. 'dry sand', "
+                        "'sand', 'loam', 'clay'; see jaxterra.fit.plausibility.SOIL_TYPES)")
+    p.add_argument("--bound", action="append", default=[], metavar="NAME=LO,HI",
+                   type=_pair_option("--bound"),
+                   help="bounds of a fitted parameter in SI (phi in rad), repeatable: "
+                        "--bound phi=0.44,0.79 --bound c=0,1000")
+    p.add_argument("--prior", action="append", default=[], metavar="NAME=MEAN,SD",
+                   type=_pair_option("--prior"),
+                   help="Gaussian prior of a fitted parameter in SI (from a plate test or a "
+                        "catalogue soil), repeatable: --prior phi=0.51,0.05")
     p.add_argument("--progress", action="store_true", help="print progress every 10 iterations")
     p.add_argument("--json-out", default=None, help="also write the result as JSON to this path")
     p.add_argument("--plot", default=None, help="save measured vs fitted curves to this image")
     p.set_defaults(func=run)
+
+
+def _pair_option(flag: str):
+    """argparse type of ``NAME=A,B`` with two finite floats."""
+    def parse(text: str):
+        name, sep, rest = text.partition("=")
+        parts = rest.split(",")
+        try:
+            a, b = (float(x) for x in parts) if sep and len(parts) == 2 else (None, None)
+        except ValueError:
+            a = b = None
+        if not name.strip() or a is None or not (math.isfinite(a) and math.isfinite(b)):
+            raise argparse.ArgumentTypeError(f"{flag} {text!r}: expected NAME=A,B with two "
+                                             "finite numbers")
+        return name.strip(), (a, b)
+    return parse
 
 
 def _count_rows(path: str) -> int:
@@ -259,8 +286,13 @@ def run(args) -> int:
     if not free:
         raise ValueError("--free: give at least one parameter, e.g. --free c,phi,K")
     start = _start(args, gear, free)
+    for flag, pairs in (("--bound", args.bound), ("--prior", args.prior)):
+        for name, _ in pairs:
+            if name not in free:
+                raise ValueError(f"{flag} {name}: not a fitted parameter (--free {args.free})")
     res = fit_soil(test, free, start=start, max_iter=args.max_iter, n_starts=args.starts,
-                   progress=args.progress)
+                   progress=args.progress, soil_type=args.soil_type,
+                   bounds=dict(args.bound) or None, priors=dict(args.prior) or None)
     print(res.summary())
     if "phi" in res.names:
         k = list(res.names).index("phi")
