@@ -94,7 +94,7 @@ def test_slip_angle_reaches_steady_state_only_when_given(monkeypatch):
         seen.append(kw)
         return Op()
 
-    monkeypatch.setattr(jaxterra, "steady_state", fake)
+    monkeypatch.setattr(jaxterra.steady, "steady_state", fake)
     m = SteadyModel()
     m(None, MeasuredTest(slip=[0.1], drawbar_pull=[1.0], load=10.0))
     m(None, MeasuredTest(slip=[0.1], drawbar_pull=[1.0], load=10.0, slip_angle=0.2))

@@ -64,8 +64,10 @@ def _imports(path: pathlib.Path) -> set[str]:
                 continue
             for alias in node.names:  # "from . import status" imports a module
                 sub = f"{target}.{alias.name}" if target else alias.name
-                out.add(sub if (PKG / (sub.replace(".", "/") + ".py")).exists()
-                        or (PKG / sub.replace(".", "/")).is_dir() else target)
+                is_module = ((PKG / (sub.replace(".", "/") + ".py")).exists()
+                             or (PKG / sub.replace(".", "/")).is_dir())
+                # a name taken from the package itself comes from its __init__ (the facade)
+                out.add(sub if is_module else (target or "__init__"))
         elif isinstance(node, ast.Import):
             for alias in node.names:
                 if alias.name.startswith("jaxterra."):
@@ -87,6 +89,8 @@ def test_no_import_runs_up_the_layers():
             continue
         for dep in deps:
             ld = _layer(dep)
+            if ld is None and dep == "__init__" and LAYERS[lm][0] == "cli":
+                continue  # the command line sits above the package namespace (--version)
             if ld is None:
                 bad.append(f"jaxterra.{module} imports the facade jaxterra.{dep}")
             elif ld > lm:

@@ -370,7 +370,7 @@ def probe_physics(monkeypatch):
     from jaxterra.sweep import spec as spec_module
 
     before = set(spec_module._CACHE)
-    monkeypatch.setattr(jaxterra, "steady_state", _law_probe)
+    monkeypatch.setattr(jaxterra.steady, "steady_state", _law_probe)
     yield
     for k in set(spec_module._CACHE) - before:
         del spec_module._CACHE[k]

@@ -62,7 +62,7 @@ class SteadyModel:
     options: tuple = ()
 
     def __call__(self, params, test: MeasuredTest) -> Prediction:
-        from .. import steady_state  # the contact models
+        from ..steady import steady_state  # looked up at call time (tests replace it)
         kw = dict(self.options)
         if isinstance(params, dict):
             soil = params["soil"]

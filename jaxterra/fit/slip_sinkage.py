@@ -48,7 +48,7 @@ class PenetroShearTrackModel:
     A plain Soil as ``params`` is the plain track model."""
 
     def __call__(self, params, test):
-        from .. import track_steady_state
+        from ..contact.track import track_steady_state
         if isinstance(params, Soil):
             op = track_steady_state(params, test.gear, test.load, test.slip)
         else:
@@ -78,7 +78,8 @@ class SlipSinkageModel:
     options: tuple = ()
 
     def __call__(self, params, test):
-        from .. import Track, steady_state
+        from ..gear import Track
+        from ..steady import steady_state
         soil = params["soil"] if isinstance(params, dict) else params
         if isinstance(test.gear, Track):
             op = self.distribution.track_steady_state(soil, test.gear, test.load, test.slip)

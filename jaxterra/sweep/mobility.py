@@ -298,7 +298,7 @@ class Mobility:
 
     def __call__(self, x: dict[str, Any], *, smooth: bool = False) -> dict[str, Any]:
         """Metrics of one sample ``x`` (dict of scalars). ``smooth``: logistic ``go``."""
-        from .. import steady_state
+        from ..steady import steady_state  # looked up at call time (tests replace it)
 
         dtype = jnp.result_type(float)
         safe, valid = self._safe_inputs(x, dtype)
