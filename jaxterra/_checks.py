@@ -48,15 +48,6 @@ def _real_array(owner, name, value, rng):
     return np.asarray(value, dtype=float)
 
 
-def _check_finite(name: str, value: Any) -> np.ndarray | None:
-    if not is_concrete(value):
-        return None
-    arr = np.asarray(value, dtype=float)
-    if not np.all(np.isfinite(arr)):
-        raise ValueError(f"Soil.{name} = {value!r} is not finite; it must be a finite number")
-    return arr
-
-
 def check_range(
     owner: str,
     name: str,

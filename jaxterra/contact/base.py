@@ -20,6 +20,7 @@ import jax.numpy as jnp
 import numpy as np
 
 from .._checks import is_concrete
+from ..laws.pressure_sinkage import bekker_modulus
 
 __all__ = ["ContactModel", "inputs_valid", "check_inputs", "tractive_efficiency"]
 
@@ -75,7 +76,7 @@ def check_inputs(owner: str, soil, gear) -> None:
         return
     ok = np.asarray(soil.pressure_sinkage.valid(soil, gear.width))
     if not np.all(ok):
-        k = np.asarray(soil.k_c / np.asarray(gear.width) + soil.k_phi, dtype=float)
+        k = np.asarray(bekker_modulus(np.asarray(gear.width), soil.k_c, soil.k_phi), dtype=float)
         raise ValueError(f"{owner}: the soil's {type(soil.pressure_sinkage).__name__} law is not "
                          f"positive at the gear width b = {gear.width!r} m (k_c/b + k_phi = "
                          f"{k.ravel()[~ok.ravel()][0] if k.ndim else float(k):.6g} N/m^(n+2); "

@@ -18,8 +18,8 @@ On the Wong-Reece patch (stress peak at theta_m = (c1 + c2 i) theta1) the flat z
 interval [theta_b, theta_f] around theta_m where the rigid stress exceeds P': theta_f in front,
 where the rim's local sinkage r (cos theta - cos theta1) equals z_P, and theta_b behind, at the
 rear angle whose equivalent front angle is theta_f. The shear in the zone uses sigma = P' in the
-soil's shear law (eqs. 81-85 of [1]_). On the flat zone the tread moves along the chord, so the shear
-displacement grows as under a track, dj = i dx = i r cos(theta) dtheta, not as on the rim,
+soil's shear law (eqs. 81-85 of [1]_). On the flat zone the tread moves along the chord, so the
+shear displacement grows as under a track, dj = i dx = i r cos(theta) dtheta, not as on the rim,
 r [1 - (1 - i) cos(theta)] dtheta: at zero slip the flat zone adds no shear displacement.
 
 The flat zone is the tread pressed flat on the soil it has compacted to z_P, so it lies

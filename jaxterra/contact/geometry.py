@@ -1,5 +1,5 @@
-"""Contact geometry shared by the wheel models: entry angle, the Wong-Reece rear mapping, and the
-float32 sine/cosine of patch angles.
+"""Contact geometry shared by the wheel models: entry angle, the Wong-Reece rear mapping, and
+1 - cos and x - sin of patch angles without cancellation.
 
 Angles theta are measured from the downward vertical through the axle, positive forward.
 """
@@ -12,7 +12,7 @@ import jax.numpy as jnp
 
 from .._math import safe_div
 
-__all__ = ["entry_angle", "rear_to_front", "front_to_rear", "sincos", "vers_xms"]
+__all__ = ["entry_angle", "rear_to_front", "front_to_rear", "vers_xms"]
 
 
 def entry_angle(radius, sinkage):
@@ -29,28 +29,11 @@ def entry_angle(radius, sinkage):
     return jnp.where(inside, 2.0 * jnp.arcsin(jnp.sqrt(hs)), jnp.where(h >= 1, math.pi, 0.0))
 
 
-_SIN_COEFFS = tuple((-1.0) ** k / math.factorial(2 * k + 1) for k in range(10))
-_COS_COEFFS = tuple((-1.0) ** k / math.factorial(2 * k) for k in range(11))
-
-
 def _horner(coeffs, x2):
     acc = coeffs[-1]
     for c in reversed(coeffs[:-1]):
         acc = acc * x2 + c
     return acc
-
-
-def sincos(x):
-    """sin x, cos x for |x| <= pi (every angle of a contact patch).
-
-    In float32 (sweeps, benchmarks) by their Taylor series to x^19 and x^20 (truncation below
-    1e-9 on |x| <= pi): a few fused multiply-adds instead of XLA's much slower trigonometric
-    calls on CPU. In float64 the library functions.
-    """
-    if jnp.result_type(x) == jnp.float64:
-        return jnp.sin(x), jnp.cos(x)
-    x2 = x * x
-    return x * _horner(_SIN_COEFFS, x2), _horner(_COS_COEFFS, x2)
 
 
 def rear_to_front(theta, theta1, theta_m, theta2):
