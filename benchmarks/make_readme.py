@@ -71,9 +71,35 @@ def _rows_steady_state(d: dict) -> list[dict]:
         if big and key.startswith("compact_chunked"):
             rows.append({"what": f"steady state, 1e6 points, {label} [points/s]",
                          "jaxterra": big, "reference": ref, "ratio": big / ref})
-    if d.get("default"):
+    cpu_ref = d.get("scipy_points_per_cpu_s")
+    default = d.get("default")
+    if default:
+        rows.append({"what": "steady state, 1e5 points, default rule [points/CPU-s]",
+                     "jaxterra": default["points_per_cpu_s"], "reference": cpu_ref,
+                     "ratio": default.get("ratio_vs_scipy_cpu_time")})
+        if "share_of_ceiling" in default:
+            rows.append({"what": "steady state, default: share of the ceiling (node evaluations "
+                                 "per CPU-s over those of the node's fused arithmetic)",
+                         "jaxterra": default["share_of_ceiling"], "reference": None,
+                         "ratio": None})
         rows.append({"what": "steady state compile time, default [s]",
-                     "jaxterra": d["default"]["compile_s"], "reference": None, "ratio": None})
+                     "jaxterra": default["compile_s"], "reference": None, "ratio": None})
+    if "default_over_baseline_cpu" in d:
+        base = d["baseline"]["points_per_cpu_s"]
+        rows.append({"what": "steady state, default, against the previous default in the same "
+                             "run [points/CPU-s]",
+                     "jaxterra": default["points_per_cpu_s"], "reference": base,
+                     "ratio": d["default_over_baseline_cpu"]})
+    if "default_gradient_over_forward" in d:
+        rows.append({"what": "steady state, gradient of DP with respect to the soil / forward "
+                             "solve [CPU time]",
+                     "jaxterra": d["default_gradient_over_forward"], "reference": None,
+                     "ratio": None})
+    acc = d.get("default_accuracy_vs_converged_f64")
+    if acc:
+        rows.append({"what": f"steady state, default (float32): max abs(dDP)/W against a "
+                             f"converged float64 solve, {acc['points']:,} points",
+                     "jaxterra": acc["max_err_dp_over_load"], "reference": None, "ratio": None})
     return rows
 
 

@@ -1,18 +1,25 @@
-"""Steady-state operating points per second: jaxterra (float32, jit + vmap) vs plain SciPy.
+"""Steady-state operating points per second: jaxterra (float32, jit) vs plain SciPy.
 
 Random soils, loads and slips (10^5 by default); jaxterra's ``steady_state`` jitted over the batch
 (compile time measured separately, timings after a warm-up call, blocked on the result), against
 the same Wong-Reece model written with ``scipy.integrate.quad`` + ``scipy.optimize.brentq``
 (``benchmarks/_scipy_wheel.py``) on a subsample, timed in the same run and extrapolated.
-Three jaxterra configurations: the defaults (graded 12-point Gauss-Legendre per piece,
-8 steps), a compact one (graded 6-point, 3 steps), and the compact one vmapped in chunks of
-8192 points (``lax.map`` with ``batch_size``: the per-node arrays stay in cache), each with its
-accuracy against the SciPy solve (float64) on the timed subsample.
+Configurations: the defaults (graded 10-point Gauss-Legendre on each of three pieces, 4 secant
+steps), a compact one (graded 6-point, 3 steps), and the compact one vmapped in chunks of 8192
+points (``lax.map`` with ``batch_size``), each with its accuracy against the SciPy solve (float64)
+on the timed subsample and, for the default, against a converged float64 solve (graded 40-point
+rule, 30 Newton steps) on 4,000 points of the sample, braking included.
 
 A fourth configuration shards the compact chunked solve over one XLA host device per CPU core
 (``--xla_force_host_platform_device_count``, set before JAX starts; ``jax.shard_map`` on a
 one-axis ``Mesh``), which is how the library uses every core of a machine; the SciPy reference
 runs on one core, as a researcher's script would.
+
+Also measured in the same run: the ceiling (the node's own arithmetic fused over 1e7 float32
+elements, :func:`ceiling`), so each configuration reports its share of it (node evaluations per
+CPU-second over the ceiling's); the cost of a gradient with respect to the soil over that of the
+forward solve; and, with ``--baseline DIR`` (a checkout of an earlier version), that version's
+default in a subprocess, for the speed-up in points per CPU-second.
 
 Prints ONE JSON line. ``--quick`` uses smaller batches (for a smoke test).
 """
@@ -38,6 +45,7 @@ from jax.sharding import Mesh, PartitionSpec  # noqa: E402
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import _scipy_wheel  # noqa: E402
 
+from jaxterra.contact.geometry import vers_xms  # noqa: E402
 from jaxterra.gear import RigidWheel  # noqa: E402
 from jaxterra.quadrature import DEFAULT_PATCH_RULE, gauss_legendre, graded  # noqa: E402
 from jaxterra.soil import Soil  # noqa: E402
@@ -83,6 +91,95 @@ def make_sharded(rule, steps, chunk):
                                  out_specs=(spec, spec, spec, spec), check_vma=False))
 
 
+#: pieces of a rigid wheel's patch on virgin soil (each carries the rule's nodes)
+PIECES = 3
+
+
+def ceiling(m=10_000_000, repeat=3):
+    """Node evaluations per CPU-second of the node's own arithmetic, fused over ``m`` float32
+    elements: 1 - cos and x - sin (the float32 series), Bekker's power (exp, log) and the
+    Janosi-Hanamoto factor (expm1), summed with a weight: the most one node can cost."""
+    x = jnp.linspace(0.01, 0.6, m, dtype=jnp.float32)
+
+    @jax.jit
+    def nodes(x):
+        vx, mx = vers_xms(x)
+        local = RADIUS * (0.18 - vx)
+        sigma = 4e6 * jnp.exp(0.8 * jnp.log(jnp.maximum(local, 1e-9)))
+        j = RADIUS * (0.2 * (0.6 - x) + 0.8 * (0.035 - mx))
+        tau = (800.0 + 0.6 * sigma) * -jnp.expm1(-j / 0.02)
+        return jnp.sum(1e-3 * (sigma * (1.0 - vx) + tau * (x - mx)))
+
+    jax.block_until_ready(nodes(x))
+    best = np.inf
+    for _ in range(repeat):
+        c0 = time.process_time()
+        jax.block_until_ready(nodes(x))
+        best = min(best, time.process_time() - c0)
+    return m / best
+
+
+def gradient_cost(rule, steps, p, load, slip, repeat=3):
+    """CPU time of the gradient of sum(DP) with respect to the six soil parameters of every
+    point, over that of the forward solve (both jitted, after a warm-up)."""
+    wheel = RigidWheel(RADIUS, WIDTH)
+
+    def total_dp(q):
+        soil = Soil(*[q[..., k] for k in range(6)])
+        return jnp.sum(steady_state(soil, wheel, load, slip, rule=rule,
+                                    newton_steps=steps).drawbar_pull)
+    fwd, grad = jax.jit(total_dp), jax.jit(jax.grad(total_dp))
+    cost = {}
+    for name, fn in (("forward", fwd), ("gradient", grad)):
+        jax.block_until_ready(fn(p))
+        best = np.inf
+        for _ in range(repeat):
+            c0 = time.process_time()
+            jax.block_until_ready(fn(p))
+            best = min(best, time.process_time() - c0)
+        cost[name] = best
+    return cost["gradient"] / cost["forward"]
+
+
+def baseline_points_per_cpu_s(src, n, repeat=3):
+    """Points per CPU-second of the default steady state of an earlier checkout ``src`` (its
+    own defaults, the same sample), run in a subprocess beside this one."""
+    code = (
+        "import sys, time, numpy as np, jax, jax.numpy as jnp\n"
+        f"sys.path.insert(0, {os.path.dirname(os.path.abspath(__file__))!r})\n"
+        "from steady_state import sample, RADIUS, WIDTH\n"
+        "import jaxterra as jt\n"
+        f"p, load, slip = sample(np.random.default_rng(0), {n})\n"
+        "dev = [jnp.asarray(a.astype(np.float32)) for a in (p, load, slip)]\n"
+        "wheel = jt.RigidWheel(RADIUS, WIDTH)\n"
+        "f = jax.jit(lambda q, l, s: jt.steady_state(jt.Soil(*[q[..., k] for k in range(6)]),"
+        " wheel, l, s).drawbar_pull)\n"
+        "jax.block_until_ready(f(*dev)); best = 1e9\n"
+        f"for _ in range({repeat}):\n"
+        "    c0 = time.process_time(); jax.block_until_ready(f(*dev))\n"
+        "    best = min(best, time.process_time() - c0)\n"
+        "print(len(load) / best, jt.__file__)\n")
+    import subprocess
+    env = dict(os.environ, PYTHONPATH=os.path.abspath(src))
+    out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True,
+                         check=True).stdout.split()
+    return float(out[0]), out[1]
+
+
+def converged_error(z, dp, p, load, slip, m=4000):
+    """max |DP - DP_ref| / W and max |z / z_ref - 1| of the float32 results over the first
+    ``m`` points, against a converged float64 solve (graded 40-point rule, 30 Newton steps);
+    points the reference does not converge are left out. Switches JAX to float64: call last."""
+    jax.config.update("jax_enable_x64", True)
+    ref = make_fn(graded(gauss_legendre(40)), 30)
+    rz, rdp, _, code = (np.asarray(a) for a in ref(*[jnp.asarray(a[:m]) for a in (p, load,
+                                                                                   slip)]))
+    ok = code == 0
+    return {"points": int(ok.sum()),
+            "max_err_dp_over_load": float(np.max(np.abs(dp[:m][ok] - rdp[ok]) / load[:m][ok])),
+            "max_rel_err_sinkage": float(np.max(np.abs(z[:m][ok] / rz[ok] - 1)))}
+
+
 def timed(fn, *args, repeat=3):
     t0 = time.perf_counter()
     jax.block_until_ready(fn(*args))
@@ -99,6 +196,9 @@ def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--quick", action="store_true")
     parser.add_argument("--scipy-points", type=int, default=20)
+    parser.add_argument("--baseline", metavar="DIR",
+                        help="a checkout of an earlier version: its default steady state is "
+                             "timed in a subprocess in the same run (points per CPU-second)")
     args = parser.parse_args(argv)
     n_main = 10_000 if args.quick else 100_000
     batches = [100, 1_000, 10_000] if args.quick else [100, 1_000, 10_000, 100_000, 1_000_000]
@@ -144,6 +244,13 @@ def main(argv=None):
         z, dp, t, code = (np.asarray(a) for a in out)
         measured[name] = (compile_s, run_s, cpu_s, z, dp, t, code, rule, steps, chunk)
     scipy_points(range(half, args.scipy_points))
+    result["ceiling_node_evals_per_cpu_s"] = ceil = ceiling(1_000_000 if args.quick
+                                                             else 10_000_000)
+    result["default_gradient_over_forward"] = gradient_cost(
+        DEFAULT_PATCH_RULE, DEFAULT_NEWTON_STEPS, *[a[:n_main] for a in dev])
+    if args.baseline:
+        base_pps, where = baseline_points_per_cpu_s(args.baseline, n_main)
+        result["baseline"] = {"src": where, "points_per_cpu_s": base_pps}
     scipy_pps = args.scipy_points / clock["wall"]
     scipy_cpu_pps = args.scipy_points / clock["cpu"]
     result.update({"scipy_points_per_s": scipy_pps, "scipy_points_per_cpu_s": scipy_cpu_pps,
@@ -168,6 +275,8 @@ def main(argv=None):
             "points": n_main, "compile_s": compile_s, "run_s": run_s, "points_per_s": pps,
             "ratio_vs_scipy": pps / scipy_pps,
             "points_per_cpu_s": n_main / cpu_s,
+            "node_evals_per_point": (steps + 1) * PIECES * rule.size,
+            "share_of_ceiling": (n_main / cpu_s) * (steps + 1) * PIECES * rule.size / ceil,
             "ratio_vs_scipy_cpu_time": (n_main / cpu_s) / scipy_cpu_pps,
             "converged_fraction": float(np.mean(code == 0)),
             "max_rel_err_sinkage_vs_scipy": float(np.max(np.abs(z[:k][ok] / rz[ok] - 1))),
@@ -177,6 +286,11 @@ def main(argv=None):
                                                           / load[:k][ok])),
             "points_per_s_by_batch": scaling,
         }
+    result["default_accuracy_vs_converged_f64"] = converged_error(*measured["default"][3:5],
+                                                                  p, load, slip)
+    if args.baseline:
+        result["default_over_baseline_cpu"] = (result["default"]["points_per_cpu_s"]
+                                               / result["baseline"]["points_per_cpu_s"])
     result["peak_rss_mb"] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
     print(json.dumps(result))
 

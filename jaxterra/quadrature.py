@@ -221,21 +221,25 @@ def integrate(f, a, b, rule: Rule):
     return rule(f, a, b)
 
 
-#: Default rule for EACH of the two pieces [theta2, theta_m] and [theta_m, theta1] of a contact
-#: patch (12 nodes per piece, 24 per patch), chosen by the measured comparisons in
-#: ``tests/test_quadrature.py``, errors against scipy.integrate.quad at rtol 1e-13:
+#: Default rule for EACH piece of a contact patch (10 nodes per piece; a rigid wheel's patch has
+#: three pieces, 30 nodes, see :mod:`jaxterra.contact.wong_reece`), chosen by measurement:
 #:
-#: - Wong-Reece W, DP, T of a rigid wheel split at the stress peak theta_m (the kink); 210 cases,
-#:   r = 0.3 m, b = 0.15 m, c = 1 kPa, phi = 30 deg, n = 0.3 to 1.6, slip -0.5 to 0.9,
-#:   z0/r = 0.01 to 0.2, K = 5 and 20 mm; error relative to the integral of ``|integrand|``.
-#:   Worst error with the rule on each piece: single Boole 3.5e-2, composite Boole x4 (17 nodes)
-#:   5.8e-3, composite trapezoid x16 1.2e-2, Gauss-Legendre 8: 6.2e-4, 16: 1.1e-4, 24: 3.9e-5,
-#:   32: 1.9e-5 (all limited by the (theta1 - theta)^n ends at n = 0.3); graded Gauss-Legendre
-#:   8: 7.5e-5, 12: 1.0e-5, 16: 5.6e-6.
+#: - Wong-Reece W, DP, T of a rigid wheel, ``tests/test_quadrature.py``: 210 cases, r = 0.3 m,
+#:   b = 0.15 m, c = 1 kPa, phi = 30 deg, n = 0.3 to 1.6, slip -0.5 to 0.9, z0/r = 0.01 to 0.2,
+#:   K = 5 and 20 mm, against scipy.integrate.quad at rtol 1e-13; error relative to the integral
+#:   of ``|integrand|``, the rule on each of the pieces [theta2, theta_m], [theta_m, theta1]:
+#:   single Boole 3.5e-2, composite Boole x4 (17 nodes) 5.8e-3, Gauss-Legendre 16: 1.1e-4,
+#:   32: 1.9e-5 (limited by the (theta1 - theta)^n ends at n = 0.3); graded Gauss-Legendre
+#:   8: 7.5e-5, 10: 8.2e-5, 12: 1.0e-5, 16: 5.6e-6; graded 10-point on the package's three
+#:   pieces (the longer piece split at its middle, or at the shear-reversal angle): 4.2e-6.
+#: - The steady state on the distribution of ``benchmarks/steady_state.py`` (random soils,
+#:   loads 0.5-4 kN, slips -0.3 to 0.8, float32) against a converged float64 solve, 4,000
+#:   points: max ``|dDP|`` / W 1.0e-5 with graded 8-point pieces, 3.3e-6 with 9, 8e-7 with 10
+#:   and 12 (the float32 floor).
 #: - Miszklevitz (1973) Table 1 integrand (shear stress over a parabolic-stress patch, r/K = 13.8,
 #:   slips 0-100 %, entry -20 to -40 deg): single Boole 0.9-1.4 %, trapezoid with 5 deg panels
-#:   0.17-0.29 %, composite Boole x4 3.3e-4, Gauss-Legendre 8: 1.1e-5, 16: 1e-14, this rule 1.3e-6.
+#:   0.17-0.29 %, composite Boole x4 3.3e-4, Gauss-Legendre 8: 1.1e-5, 16: 1e-14, this rule
+#:   on one piece 2.0e-5.
 #:
-#: Graded 12-point Gauss-Legendre meets the 1e-4 target for W, DP and T with a factor 10 to spare,
-#: with fewer nodes than plain 32-point Gauss-Legendre.
-DEFAULT_PATCH_RULE = graded(gauss_legendre(12))
+#: Graded 10-point Gauss-Legendre is the smallest rule at the float32 floor of the steady state.
+DEFAULT_PATCH_RULE = graded(gauss_legendre(10))

@@ -6,8 +6,10 @@ on g(u) = log W - log load with u = log(z0 - z_f) (z_f = 0 on virgin soil, the r
 second pass): a fixed trip count vmaps with no data-dependent control flow; in log z the
 iteration cannot fall to z0 <= 0 where the force and its slope vanish; and log W is nearly
 linear in log z (W ~ z0^(n + 1/2) for Bekker's rigid wheel), so the secant slope from the last
-two iterates (``method="secant"``, the default, one force evaluation per step) converges in 3-4
-steps from the start below. ``method="newton"`` takes the slope by forward-mode
+two iterates (``method="secant"``, the default, one force evaluation per step) reaches the
+float32 floor in 3-4 steps from the start below (:data:`DEFAULT_NEWTON_STEPS` = 4, measured on
+random soils, loads and slips from -0.3 to 0.8; a point that is not converged says so in its
+status). ``method="newton"`` takes the slope by forward-mode
 differentiation instead (about twice the cost per step). Each step keeps a bracket
 [u_lo, u_hi] (g < 0 at u_lo, > 0 at u_hi) and bisects when a step leaves it.
 
@@ -18,11 +20,12 @@ The start is Bekker's sinkage of a rigid wheel [1]_,
 scaled by a fitted factor of n and slip (about 1.3: the Wong-Reece [2]_ stress peak lies ahead
 of the bottom, so it carries less than Bekker's distribution at the same sinkage).
 
-Derivatives follow the implicit function theorem (a ``jax.custom_jvp`` on the solve): the
-iteration itself is never differentiated; the tangent of the sinkage is
-dz0 = -(dW/dp . dp) / W_z at the solution, so gradients with respect to every soil and gear
-parameter (and the load, slip and previous rut) are exact, cost one extra force evaluation in
-forward or reverse mode, and do not depend on the number of steps.
+Derivatives follow the implicit function theorem (a ``jax.custom_jvp`` on the solve and the
+forces at its root): the iteration itself is never differentiated; at the solution
+dz0 = -(dW/dp . dp - d load) / W_z and dF = dF/dp . dp + dF/dz dz0, from one forward-mode pass
+along z and one along the parameters' tangents, so gradients with respect to every soil and gear
+parameter (and the load, slip and previous rut) are exact and do not depend on the number of
+steps.
 
 Status codes (:mod:`jaxterra.status`): CONVERGED when ``|W - load|`` <= rtol load; OUT_OF_CONTACT
 for a traced load <= 0 (zero forces); NOT_CONVERGED when the load cannot be carried with the
@@ -54,16 +57,23 @@ from ._checks import check_range
 from ._math import safe_div, safe_pow
 from .contact import ContactModel, default_model
 from .contact.base import check_inputs, inputs_valid, tractive_efficiency
-from .contact.steering import LATERAL_FIELDS, steered_model
+from .contact.steering import LATERAL_FIELDS, Steering, steered_model
 from .contact.wong_reece import rut_floor
+from .gear import FlexibleTire
 from .operating_point import OperatingPoint
 from .quadrature import DEFAULT_PATCH_RULE, Rule
 
 __all__ = ["steady_state", "performance_curve", "DEFAULT_NEWTON_STEPS", "bekker_wheel_sinkage",
-           "tractive_efficiency"]
+           "tractive_efficiency", "DEFAULT_ROBUST_STEPS"]
 
-#: Newton steps of the sinkage solve (each one force evaluation with its z-derivative).
-DEFAULT_NEWTON_STEPS = 8
+#: Steps of the sinkage solve for a rigid wheel on virgin soil (each one evaluation of the
+#: vertical force): on the distribution of ``benchmarks/steady_state.py`` (float32) 4 reach the
+#: float32 floor (max abs(dDP)/W 8e-7 against a converged float64 solve; 3 leave 1.8e-5).
+DEFAULT_NEWTON_STEPS = 4
+#: Steps where Bekker's rigid-wheel start lies farther from the root: a flexible tire (its flat
+#: zone), a rut (``previous_sinkage``; 4 steps leave a relative torque error of 1.4e-4, 6 below
+#: 1e-11) and a slip angle (the side-sinkage law; a buried wheel is recognised as such).
+DEFAULT_ROBUST_STEPS = 8
 #: Relative residual |W - load| / load under which a point counts as converged.
 DEFAULT_RTOL = 1e-4
 
@@ -193,28 +203,55 @@ def _iterate(soil, gear, load, slip, previous_sinkage, distribution, rule, steps
     return floor + jnp.exp(carry[2]), carry[5] - carry[4]
 
 
+def _forces_fn(static, rule, previous_sinkage):
+    kw = {} if previous_sinkage is None else {"previous_sinkage": previous_sinkage}
+
+    def forces(z, soil, gear, slip, dynamic):
+        out = _combine(dynamic, static).forces(soil, gear, z, slip, rule, **kw)
+        # every field is tied to z (0 z added): a field that does not vary with the sinkage,
+        # such as a fixed exit angle, then has a primal batched like its tangent under vmap
+        zero = 0.0 * z
+        return jax.tree_util.tree_map(lambda v: v + zero, out)
+    return forces
+
+
 @functools.partial(jax.custom_jvp, nondiff_argnums=(6, 7, 8, 9))
-def _sinkage(soil, gear, load, slip, previous_sinkage, dynamic, static, rule, steps, method):
-    """Equilibrium sinkage z* with W(z*) = load, and the final width of the bracket on
-    u = log(z0 - z_f); derivatives of z* by the implicit function theorem (also with respect to
-    the model's array-valued parameters, ``dynamic``)."""
-    return _iterate(soil, gear, load, slip, previous_sinkage, _combine(dynamic, static), rule,
-                    steps, method)
+def _equilibrium(soil, gear, load, slip, previous_sinkage, dynamic, static, rule, steps, method):
+    """(z*, bracket width, forces at z*): the sinkage with W(z*) = load and the soil forces
+    there; derivatives by the implicit function theorem (below)."""
+    z, width = _iterate(soil, gear, load, slip, previous_sinkage, _combine(dynamic, static),
+                        rule, steps, method)
+    forces = _forces_fn(static, rule, previous_sinkage)(z, soil, gear, slip, dynamic)
+    return z, width, forces
 
 
-@_sinkage.defjvp
-def _sinkage_jvp(static, rule, steps, method, primals, tangents):
-    z, width = _sinkage(*primals, static, rule, steps, method)
-
-    def residual(z_, soil_, gear_, load_, slip_, prev_, dyn_):
-        model = _combine(dyn_, static)
-        return _vertical_force_fn(model, soil_, gear_, slip_, rule, prev_)(z_) - load_
-
-    _, w_z = jax.jvp(lambda z_: residual(z_, *primals), (z,), (jnp.ones_like(z),))
-    _, r_dot = jax.jvp(lambda *a: residual(z, *a), primals, tangents)
+@_equilibrium.defjvp
+def _equilibrium_jvp(static, rule, steps, method, primals, tangents):
+    """Implicit derivatives at the root: with F(z, p) the forces and W their vertical part,
+    dz* = -(dW/dp . dp - d load) / (dW/dz) and dF = dF/dp . dp + dF/dz dz*. The iteration is
+    never differentiated: one pass along z and one along the parameters' tangents."""
+    soil, gear, load, slip, prev, dynamic = primals
+    d_soil, d_gear, d_load, d_slip, d_prev, d_dynamic = tangents
+    z, width = _iterate(soil, gear, load, slip, prev, _combine(dynamic, static), rule, steps,
+                        method)
+    forces_of = _forces_fn(static, rule, prev)
+    if prev is None:
+        def along_p(s, g, sl, d):
+            return forces_of(z, s, g, sl, d)
+        p_args, p_dots = (soil, gear, slip, dynamic), (d_soil, d_gear, d_slip, d_dynamic)
+    else:
+        def along_p(s, g, sl, d, pv):
+            return _forces_fn(static, rule, pv)(z, s, g, sl, d)
+        p_args = (soil, gear, slip, dynamic, prev)
+        p_dots = (d_soil, d_gear, d_slip, d_dynamic, d_prev)
+    forces, f_z = jax.jvp(lambda z_: forces_of(z_, soil, gear, slip, dynamic), (z,),
+                          (jnp.ones_like(z),))
+    _, f_p = jax.jvp(along_p, p_args, p_dots)
+    w_z = f_z.vertical_force
     ok = w_z > 0
-    z_dot = jnp.where(ok, -r_dot / jnp.where(ok, w_z, 1.0), 0.0)
-    return (z, width), (z_dot, jnp.zeros_like(width))
+    z_dot = jnp.where(ok, -(f_p.vertical_force - d_load) / jnp.where(ok, w_z, 1.0), 0.0)
+    f_dot = jax.tree_util.tree_map(lambda a, b: a + b * z_dot, f_p, f_z)
+    return (z, width, forces), (z_dot, jnp.zeros_like(width), f_dot)
 
 
 def _status_code(valid, in_contact, finite, converged, buried, bracket_width, dtype):
@@ -245,11 +282,8 @@ def _solve(soil, gear, load, slip, previous_sinkage, rtol, dynamic, static, rule
     load_s = jnp.where(valid & in_contact, normal, 1.0)
     slip_s = jnp.where(valid, slip, 0.0)
 
-    z, width = _sinkage(soil, gear, load_s, slip_s, previous_sinkage, dynamic, static, rule,
-                        newton_steps, method)
-    forces = distribution.forces(soil, gear, z, slip_s, rule,
-                                 **({} if previous_sinkage is None
-                                    else {"previous_sinkage": previous_sinkage}))
+    z, width, forces = _equilibrium(soil, gear, load_s, slip_s, previous_sinkage, dynamic,
+                                    static, rule, newton_steps, method)
     resid = jax.lax.stop_gradient(forces.vertical_force - load_s)
     converged = jnp.abs(resid) <= rtol * load_s
     floor = 0.0 if previous_sinkage is None else rut_floor(soil, gear, previous_sinkage)
@@ -341,6 +375,15 @@ def _method(method):
     return method
 
 
+def _steps(newton_steps, gear, model, previous_sinkage):
+    """The step count: the given one, else the measured default for this kind of solve."""
+    if newton_steps is not None:
+        return newton_steps
+    plain = (previous_sinkage is None and not isinstance(gear, FlexibleTire)
+             and not isinstance(model, Steering))
+    return DEFAULT_NEWTON_STEPS if plain else DEFAULT_ROBUST_STEPS
+
+
 def _validate(load, slip, previous_sinkage, slope=None, newton_steps=1):
     check_range("steady_state", "load", load, lo=0.0, lo_open=True, unit="[N]")
     check_range("steady_state", "slip", slip, lo=-1.0, hi=1.0, unit="[-]")
@@ -354,7 +397,7 @@ def _validate(load, slip, previous_sinkage, slope=None, newton_steps=1):
 
 
 def steady_state(soil, gear, load, slip, *, distribution=None,
-                 rule: Rule = DEFAULT_PATCH_RULE, newton_steps: int = DEFAULT_NEWTON_STEPS,
+                 rule: Rule = DEFAULT_PATCH_RULE, newton_steps: int | None = None,
                  method: str = "secant", previous_sinkage=None,
                  rtol=DEFAULT_RTOL, slope=None, slip_angle=None) -> OperatingPoint:
     """Steady-state operating point of a wheel, tire or track at a given load and slip.
@@ -373,7 +416,9 @@ def steady_state(soil, gear, load, slip, *, distribution=None,
         traced (they vmap and differentiate); Python numbers are compile-time constants.
     rule : static quadrature rule applied on each piece of the contact patch
     newton_steps : fixed number of safeguarded (quasi-)Newton steps, each one evaluation of
-        the vertical force (static, >= 1)
+        the vertical force (static, >= 1); ``None``: :data:`DEFAULT_NEWTON_STEPS` for a
+        rigid wheel on virgin soil, :data:`DEFAULT_ROBUST_STEPS` for a tire, on a rut or at a
+        slip angle
     method : ``"secant"`` (default: quasi-Newton, the slope from the last two iterates, one
         force evaluation per step) or ``"newton"`` (the slope by forward-mode differentiation,
         about twice the cost per step); both on g(u) = log W - log load, u = log(z0 - z_f)
@@ -409,6 +454,7 @@ def steady_state(soil, gear, load, slip, *, distribution=None,
     model, slip = steered_model("steady_state", model, slip, slip_angle, previous_sinkage)
     if getattr(model, "closed_form", False):
         return model.steady_state(soil, gear, load, slip, slope=slope)
+    newton_steps = _steps(newton_steps, gear, model, previous_sinkage)
     _validate(load, slip, previous_sinkage, slope, newton_steps)
     check_inputs("steady_state", soil, gear)
     dynamic, static = _partition(model)
@@ -418,7 +464,7 @@ def steady_state(soil, gear, load, slip, *, distribution=None,
 
 
 def performance_curve(soil, gear, load, slips, *, distribution=None,
-                      rule: Rule = DEFAULT_PATCH_RULE, newton_steps: int = DEFAULT_NEWTON_STEPS,
+                      rule: Rule = DEFAULT_PATCH_RULE, newton_steps: int | None = None,
                       method: str = "secant", previous_sinkage=None,
                       rtol=DEFAULT_RTOL, slope=None, slip_angle=None) -> OperatingPoint:
     """Operating points against slip: :func:`steady_state` vmapped over a trailing slip axis.
@@ -439,6 +485,7 @@ def performance_curve(soil, gear, load, slips, *, distribution=None,
     if getattr(model, "closed_form", False):
         return jax.vmap(lambda s: model.steady_state(soil, gear, load, s, slope=slope),
                         out_axes=-1)(slips)
+    newton_steps = _steps(newton_steps, gear, model, previous_sinkage)
     _validate(load, slips, previous_sinkage, slope, newton_steps)
     check_inputs("performance_curve", soil, gear)
     dynamic, static = _partition(model)

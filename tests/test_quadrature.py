@@ -15,6 +15,7 @@ import jax.numpy as jnp
 import numpy as np
 import pytest
 from scipy.integrate import quad
+from scipy.optimize import brentq
 
 from jaxterra import quadrature as q
 
@@ -108,12 +109,12 @@ def test_traced_limits_under_jit_vmap_and_grad():
 
     a = jnp.array([0.0, 0.1, -0.5])
     b = jnp.array([1.0, 0.2, 0.5])
-    np.testing.assert_allclose(area(a, b), np.sin(b) - np.sin(a), rtol=1e-13)
+    np.testing.assert_allclose(area(a, b), np.sin(b) - np.sin(a), rtol=1e-11)
     x, w = rule.points(a[:, None], b[None, :])
     assert x.shape == (3, 3, rule.size) and w.shape == x.shape
     g = jax.grad(lambda bb: area(0.0, bb))(0.7)  # d/db of sin(b) = cos(b)
     assert float(g) == pytest.approx(math.cos(0.7), rel=1e-12)
-    np.testing.assert_allclose(jax.vmap(area)(a, b), np.sin(b) - np.sin(a), rtol=1e-13)
+    np.testing.assert_allclose(jax.vmap(area)(a, b), np.sin(b) - np.sin(a), rtol=1e-11)
 
 
 # --------------------------------------------------------------------------------------------
@@ -188,7 +189,7 @@ def test_table1_patch_rule_comparison(record):
     assert err["composite_boole_4"].max() < 1e-3
     assert err["gauss_legendre_8"].max() < 1e-4
     assert err["gauss_legendre_16"].max() < 1e-10
-    assert err["default"].max() < 1e-5
+    assert err["default"].max() < 1e-4  # the contact integrals' target, on one piece
 
 
 # --------------------------------------------------------------------------------------------
@@ -226,12 +227,29 @@ def _wong_reece(n, slip, z0_over_r, K, r=0.3, b=0.15, k_c=990.0, k_phi=1.5e6, c=
     return (theta2, theta_m, theta1), integrands, scales
 
 
+def _third_break(slip, t2, tm, t1, r=0.3):
+    """The package's third break, found independently: the root of the shear displacement j
+    inside the patch (a braked wheel), else the middle of the longer of the two pieces."""
+    def j(t):
+        return (t1 - t) - (1.0 - slip) * (math.sin(t1) - math.sin(t))
+    grid = np.linspace(t2, t1, 2001)[:-1]
+    signs = np.sign([j(t) for t in grid])
+    change = np.nonzero(signs[:-1] * signs[1:] < 0)[0]
+    if slip < 0 and change.size:
+        return brentq(j, grid[change[-1]], grid[change[-1] + 1])
+    return 0.5 * (tm + (t2 if tm - t2 > t1 - tm else t1))
+
+
 def _wong_reece_worst(rules):
-    worst = dict.fromkeys(rules, 0.0)
+    """Worst error of each rule: on the two pieces either side of theta_m (a rule's own
+    accuracy), and for the default also on the package's three pieces."""
+    worst = dict.fromkeys([*rules, "default_3_pieces"], 0.0)
     cases = itertools.product((0.3, 0.79, 1.6), (-0.5, -0.2, 0.0, 0.3, 0.9), (0.01, 0.2),
                               (0.005, 0.02))
     for n, slip, zr, K in cases:
         (t2, tm, t1), fs, scales = _wong_reece(n, slip, zr, K)
+        third = _third_break(slip, t2, tm, t1)
+        three = sorted((t2, tm, t1, third))
         for key, f in fs.items():
             ref = sum(quad(f, a, b, epsabs=0, epsrel=1e-13, limit=500)[0]
                       for a, b in ((t2, tm), (tm, t1)))
@@ -240,6 +258,8 @@ def _wong_reece_worst(rules):
             for name, rule in rules.items():
                 got = _apply(rule, f, t2, tm) + _apply(rule, f, tm, t1)
                 worst[name] = max(worst[name], abs(got - ref) / scale)
+            got = sum(_apply(q.DEFAULT_PATCH_RULE, f, a, b) for a, b in zip(three, three[1:]))
+            worst["default_3_pieces"] = max(worst["default_3_pieces"], abs(got - ref) / scale)
     return worst
 
 
@@ -255,8 +275,9 @@ def test_wong_reece_patch_rule_choice(record):
     for k, v in worst.items():
         record(f"wong_reece_worst_{k}", v,
                what=f"Wong-Reece W/DP/T worst rel. error, {k} per piece")
-    assert worst["default"] < 1e-4  # the target for W, DP and T
-    assert worst["default"] < worst["gauss_legendre_16"] / 3  # fewer nodes, better ends
+    assert worst["default"] < 1e-4  # the target for W, DP and T, even on two pieces
+    assert worst["default_3_pieces"] < worst["default"] / 2, worst  # the third piece works
+    assert worst["default_3_pieces"] < worst["gauss_legendre_16"] / 3  # fewer nodes, better
     assert worst["gauss_legendre_16"] < worst["composite_boole_4"] < worst["boole"]
     assert worst["boole"] > 1e-2
 

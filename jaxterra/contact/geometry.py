@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import math
 
+import jax
 import jax.numpy as jnp
 
 from .._math import safe_div
@@ -54,6 +55,7 @@ _XMS_COEFFS = tuple((-1.0) ** k / math.factorial(2 * k + 3) for k in range(10))
 _XMS_COEFFS_64 = tuple((-1.0) ** k / math.factorial(2 * k + 3) for k in range(14))
 
 
+@jax.custom_jvp
 def vers_xms(x):
     """(1 - cos x, x - sin x) for |x| <= pi, both without cancellation at small x.
 
@@ -62,9 +64,19 @@ def vers_xms(x):
     and the shear displacement's (theta1 - theta) - (sin theta1 - sin theta) =
     xms theta1 - xms theta; written with cosines and sines they cancel (in float32, cos theta1
     rounds to 1 at z0/r below about 1e-7). cos x = 1 - vers x, sin x = x - xms x.
+
+    Derivatives by the identities d vers = sin x dx, d xms = vers x dx (two products, where
+    differentiating the series would cost three times the series).
     """
     x2 = x * x
     if jnp.result_type(x) == jnp.float64:
         h = jnp.sin(0.5 * x)
         return 2.0 * h * h, x * x2 * _horner(_XMS_COEFFS_64, x2)
     return x2 * _horner(_VERS_COEFFS, x2), x * x2 * _horner(_XMS_COEFFS, x2)
+
+
+@vers_xms.defjvp
+def _vers_xms_jvp(primals, tangents):
+    (x,), (dx,) = primals, tangents
+    vers, xms = vers_xms(x)
+    return (vers, xms), ((x - xms) * dx, vers * dx)

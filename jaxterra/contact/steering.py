@@ -226,34 +226,38 @@ def steered_forces(model: Steering, soil, gear, sinkage, slip, rule: Rule = DEFA
     the module docstring); with ``need_all=False`` only F_z [N]."""
     dist = model.planar
     p = _wr._make_patch(dist, soil, gear, sinkage, slip)
-    x, w, cx, sx, vx, (sigma, jx) = _wr._on_nodes(p, rule, dist.split_reversal,
-                                                  _wr._normal_and_displacement)
     tan_beta = jnp.tan(jnp.asarray(model.slip_angle))
-    if not (isinstance(model.side_sinkage, (int, float)) and model.side_sinkage == 0):
-        sigma = sigma / (1.0 + model.side_sinkage * jnp.abs(tan_beta))
+    squeeze = not (isinstance(model.side_sinkage, (int, float)) and model.side_sinkage == 0)
     lat = (1.0 - p.slip) * tan_beta  # v_y / (r omega) = (1 - i) tan beta
-    jy = p.radius * lat * (p.theta1 - x)
-    tau_x, tau_y = _split_shear(soil, sigma, jx, jy)
+
+    def terms(p, x, w, v_eq, vx, mx):
+        sigma, jx = _wr._normal_and_displacement(p, x, v_eq, mx)
+        if squeeze:
+            sigma = sigma / (1.0 + model.side_sinkage * jnp.abs(tan_beta))
+        jy = p.radius * lat * (p.theta1 - x)
+        tau_x, tau_y = _split_shear(soil, sigma, jx, jy)
+        cx, sx_rim = 1.0 - vx, x - mx
+        sx = _wr.tread_sine(p, x, sx_rim)  # a tire's flat zone is horizontal
+        W = w * (sigma * cx + tau_x * sx)
+        if not need_all:
+            return (W,)
+        h = _flank_depth(p, vx)
+        flank = (model.bulldozing_factor * bulldozing_resistance(soil, h)
+                 * mobilised(jy / model.bulldozing_modulus) * (p.radius - h * cx))
+        side = w * (rb * tau_y + flank)  # lateral force per radian of patch [N/rad]
+        return (W, w * (tau_x * cx - sigma * sx), w * tau_x, w * tau_x * cx, side,
+                side * sx_rim)  # the aligning moment's arm: the rim point's position
+
     rb = p.radius * p.width
-    sx_rim = sx
-    sx = _wr.tread_sine(p, x, sx)  # a tire's flat zone is horizontal
-    W = jnp.sum(w * (sigma * cx + tau_x * sx), axis=0)
+    sums = _wr.node_sums(p, rule, dist.split_reversal, terms)
     if not need_all:
-        return rb * W
-    DP = jnp.sum(w * (tau_x * cx - sigma * sx), axis=0)
-    T = jnp.sum(w * tau_x, axis=0)
-    H = jnp.sum(w * tau_x * cx, axis=0)
-    h = _flank_depth(p, vx)
-    flank = (model.bulldozing_factor * bulldozing_resistance(soil, h)
-             * mobilised(jy / model.bulldozing_modulus) * (p.radius - h * cx))
-    side = rb * tau_y + flank  # lateral force per radian of patch [N/rad]
-    Fy = jnp.sum(w * side, axis=0)
-    Mz = -p.radius * jnp.sum(w * side * sx_rim, axis=0)  # arm: the rim point's position
+        return rb * sums[0]
+    W, DP, T, H, Fy, My = sums
     shape = jnp.shape(p.theta1)
     return SteeredForces(vertical_force=rb * W, drawbar_pull=rb * DP, torque=rb * p.radius * T,
                          thrust=rb * H, entry_angle=p.theta1,
                          exit_angle=jnp.broadcast_to(p.theta2, shape),
-                         lateral_force=Fy, aligning_moment=Mz)
+                         lateral_force=Fy, aligning_moment=-p.radius * My)
 
 
 def steered_model(owner: str, model, slip, slip_angle, previous_sinkage=None, *,

@@ -17,12 +17,14 @@ from the downward vertical through the axle, positive forward):
 - W = r b ∫ (sigma cos theta + tau sin theta), DP = r b ∫ (tau cos theta - sigma sin theta),
   T = r^2 b ∫ tau, thrust = r b ∫ tau cos theta, over [theta2, theta1].
 
-The patch is integrated in pieces, [theta2, theta_m] and [theta_m, theta1] (the stress has a
-kink at theta_m), with the static quadrature rule on each piece; by default a third break at the
-shear-reversal angle of a braked wheel (:func:`shear_reversal_angle`, where j changes sign and,
-with a small K, tau swings from +strength to -strength over a narrow band). A flexible tire adds
-the flat zone of :mod:`jaxterra.contact.flat_zone` (two more break points), a second pass on a
-rut adds the break where the reloading law meets the virgin loading law.
+The patch is integrated in three pieces with the static quadrature rule on each: the stress has
+a kink at theta_m, and the third break is the shear-reversal angle of a braked wheel
+(:func:`shear_reversal_angle`, where j changes sign and, with a small K, tau swings from
++strength to -strength over a narrow band) or, where there is none (i >= 0), the middle of the
+longer of [theta2, theta_m] and [theta_m, theta1], so every node carries work. A flexible tire
+adds the flat zone of :mod:`jaxterra.contact.flat_zone` (two more break points), a second pass on
+a rut adds the break where the reloading law meets the virgin loading law. The node loop is one
+``fori_loop`` whose body is one node for every point (:func:`node_sums`).
 
 Second pass on a rut (multi-pass): a first pass left a rut of maximum sinkage z_u (below the
 original surface) under the pressure p_u = p(z_u). The soil then rebounds by p_u / k_u
@@ -49,6 +51,7 @@ import math
 
 import jax
 import jax.numpy as jnp
+import numpy as np
 
 from .._checks import Range, check_fields, in_domain
 from .._math import safe_div
@@ -62,13 +65,7 @@ from .base import ContactModel
 from .geometry import entry_angle, front_to_rear, rear_to_front, vers_xms
 
 __all__ = ["WongReece", "wong_reece_stresses", "wheel_forces", "entry_angle", "rut_floor",
-           "previous_pressure", "shear_reversal_angle"]
-
-
-def _e(x):
-    """A per-point value against node arrays: nodes lie on the LEADING axis (nodes,) + S, so
-    per-point arrays of shape S broadcast as they are (contiguous, vectorised loops on CPU)."""
-    return jnp.asarray(x)
+           "previous_pressure", "shear_reversal_angle", "node_sums"]
 
 
 def previous_pressure(soil, gear, previous_sinkage):
@@ -155,52 +152,51 @@ def _make_patch(dist, soil, gear, sinkage, slip, previous_sinkage=None):
 
 def _sigma_front(p: _Patch, vers_theta):
     """Normal stress at the front angle theta with versine 1 - cos theta (per node)."""
-    local = _e(p.radius) * (_e(p.vers1) - vers_theta)  # r (cos theta - cos theta1)
+    local = p.radius * (p.vers1 - vers_theta)  # r (cos theta - cos theta1)
     law = p.soil.pressure_sinkage
     if p.z_prev is None:
         sigma = law(p.soil, p.width, local, p.slip)
     else:
-        d = local + _e(p.floor)  # below the original surface
+        d = local + p.floor  # below the original surface
         virgin = law(p.soil, p.width, d, p.slip)
-        reload = unloading(d, _e(p.z_prev), _e(p.p_prev), _e(p.k_unload))
-        sigma = jnp.where((d >= _e(p.z_prev)) & (local > 0), virgin, reload)
+        reload = unloading(d, p.z_prev, p.p_prev, p.k_unload)
+        sigma = jnp.where((d >= p.z_prev) & (local > 0), virgin, reload)
         sigma = jnp.where(local > 0, sigma, 0.0)
     if p.cap is not None:
-        sigma = jnp.minimum(sigma, _e(p.cap))
+        sigma = jnp.minimum(sigma, p.cap)
     return sigma
 
 
-def _normal_and_displacement(p: _Patch, theta, rear, vers_theta, xms_theta):
-    """sigma and the shear displacement j (along the rim) at nodes theta (with 1 - cos theta
-    and theta - sin theta, see :func:`jaxterra.contact.geometry.vers_xms`); ``rear`` is a bool
-    array or a Python bool (static piece)."""
-    theta1 = _e(p.theta1)
-    if rear is False:
-        vers_eq = vers_theta
-    else:
-        vers_eq = vers_xms(rear_to_front(theta, theta1, _e(p.theta_m), _e(p.theta2)))[0]
-        if rear is not True:
-            vers_eq = jnp.where(rear, vers_eq, vers_theta)
+def _normal_and_displacement(p: _Patch, theta, vers_eq, xms_theta):
+    """sigma and the shear displacement j (along the rim) at angles theta, given the versine
+    1 - cos of theta's equivalent front angle (theta itself ahead of theta_m, the Wong-Reece
+    mapping behind it) and theta - sin theta (:func:`jaxterra.contact.geometry.vers_xms`)."""
     sigma = _sigma_front(p, vers_eq)
     # j = r [(theta1 - theta) - (1 - i)(sin theta1 - sin theta)]  (shear displacement),
     #   = r [i (theta1 - theta) + (1 - i)(xms theta1 - xms theta)], which does not cancel
-    slip = _e(p.slip)
-    j = _e(p.radius) * (slip * (theta1 - theta) + (1.0 - slip) * (_e(p.xms1) - xms_theta))
+    j = p.radius * (p.slip * (p.theta1 - theta) + (1.0 - p.slip) * (p.xms1 - xms_theta))
     if p.flat_front is not None:
         # On a tire's flat zone the tread moves along the chord: dj = i r cos(theta) dtheta
         # (as under a track, j = i x) instead of the rim's r [1 - (1 - i) cos(theta)] dtheta, so
         # the rim's extra r (1 - cos theta) dtheta over [max(theta, theta_b), theta_f] comes off.
-        lo = jnp.clip(theta, _e(p.flat_back), _e(p.flat_front))
-        front = _e(p.flat_front)
-        j = j - _e(p.radius) * (vers_xms(front)[1] - vers_xms(lo)[1])
+        lo = jnp.clip(theta, p.flat_back, p.flat_front)
+        j = j - p.radius * (vers_xms(p.flat_front)[1] - vers_xms(lo)[1])
     return sigma, j
 
 
-def _stresses(p: _Patch, theta, rear, vers_theta, xms_theta):
-    """sigma, tau at nodes theta (arguments of :func:`_normal_and_displacement`)."""
-    sigma, j = _normal_and_displacement(p, theta, rear, vers_theta, xms_theta)
-    tau = p.soil.shear(p.soil, sigma, j)  # Janosi-Hanamoto by default, odd in j
-    return sigma, tau
+def _reversal(theta1, theta_m, theta2, slip):
+    """(theta_0, has): the shear-reversal angle and whether it lies inside (theta2, theta1)."""
+    one_m = 1.0 - slip
+    q = safe_div(-6.0 * slip, one_m)
+    disc = 4.0 * q - 3.0 * theta1 * theta1
+    has = (q > 0) & (disc > 0)
+    theta0 = 0.5 * (jnp.sqrt(jnp.where(has, disc, 1.0)) - theta1)
+    f = (theta1 - theta0) - one_m * (jnp.sin(theta1) - jnp.sin(theta0))
+    fp = -1.0 + one_m * jnp.cos(theta0)
+    fp_ok = jnp.abs(fp) > 1e-3
+    step = jnp.where(fp_ok, f / jnp.where(fp_ok, fp, 1.0), 0.0)
+    theta0 = theta0 - jnp.clip(step, -0.1, 0.1)
+    return theta0, has & (theta0 > theta2) & (theta0 < theta1)
 
 
 def shear_reversal_angle(theta1, theta_m, theta2, slip):
@@ -213,86 +209,110 @@ def shear_reversal_angle(theta1, theta_m, theta2, slip):
     theta1^2 + theta1 theta_0 + theta_0^2 = -6 i / (1 - i), refined by one Newton step on the exact
     j. Where j does not change sign (i >= 0, or no root in the patch) returns theta_m.
     """
-    one_m = 1.0 - slip
-    q = safe_div(-6.0 * slip, one_m)
-    disc = 4.0 * q - 3.0 * theta1 * theta1
-    has = (q > 0) & (disc > 0)
-    theta0 = 0.5 * (jnp.sqrt(jnp.where(has, disc, 1.0)) - theta1)
-    f = (theta1 - theta0) - one_m * (jnp.sin(theta1) - jnp.sin(theta0))
-    fp = -1.0 + one_m * jnp.cos(theta0)
-    fp_ok = jnp.abs(fp) > 1e-3
-    step = jnp.where(fp_ok, f / jnp.where(fp_ok, fp, 1.0), 0.0)
-    theta0 = theta0 - jnp.clip(step, -0.1, 0.1)
-    has = has & (theta0 > theta2) & (theta0 < theta1)
+    theta0, has = _reversal(theta1, theta_m, theta2, slip)
     return jnp.where(has, theta0, theta_m)
 
 
-def _edges(p: _Patch):
-    """Sorted break angles [theta2, ..., theta1] (stacked on a trailing axis) and theta_m."""
+def _third_break(p: _Patch):
+    """The patch's third break: the shear-reversal angle where there is one (a braked wheel),
+    else the middle of the longer of [theta2, theta_m] and [theta_m, theta1], so that the
+    third piece of the rule always carries work (a select per point, no extra nodes)."""
+    theta0, has = _reversal(p.theta1, p.theta_m, p.theta2, p.slip)
+    longer_rear = (p.theta_m - p.theta2) > (p.theta1 - p.theta_m)
+    middle = 0.5 * (p.theta_m + jnp.where(longer_rear, p.theta2, p.theta1))
+    return jnp.where(has, theta0, middle)
+
+
+def _piece(p: _Patch, a, b, rear):
+    """(a, b, a_eq, b_eq): a piece [a, b] and its equivalent front angles (the Wong-Reece
+    rear mapping where ``rear``, a Python bool or a per-point bool array; the piece itself
+    ahead of theta_m)."""
+    if rear is False:
+        return a, b, None, None
+    a_eq = rear_to_front(a, p.theta1, p.theta_m, p.theta2)
+    b_eq = rear_to_front(b, p.theta1, p.theta_m, p.theta2)
+    if rear is not True:
+        a_eq, b_eq = jnp.where(rear, a_eq, a), jnp.where(rear, b_eq, b)
+    return a, b, a_eq, b_eq
+
+
+def _sorted_front_breaks(p: _Patch):
     fronts = list(p.front_breaks)
     if len(fronts) == 2:
         fronts = [jnp.minimum(fronts[0], fronts[1]), jnp.maximum(fronts[0], fronts[1])]
-    rear = [front_to_rear(f, p.theta1, p.theta_m, p.theta2) for f in reversed(fronts)]
-    theta0 = shear_reversal_angle(p.theta1, p.theta_m, p.theta2, p.slip)
-    edges = [p.theta2, *rear, p.theta_m, *fronts, p.theta1, theta0]
-    shape = jnp.broadcast_shapes(*[jnp.shape(e) for e in edges])
-    stacked = jnp.stack([jnp.broadcast_to(e, shape) for e in edges], axis=-1)
-    return jnp.sort(stacked, axis=-1)
+    return fronts
 
 
-def _nodes(p: _Patch, rule: Rule, split_reversal: bool = True):
-    """Quadrature nodes x, weights w and the rear-region mask, all of shape S + (nodes,).
+def _pieces(p: _Patch, split_reversal: bool = True):
+    """The patch's pieces (a, b, a_eq, b_eq) (see :func:`_piece`), a static list.
 
-    With ``split_reversal`` the pieces are sorted at run time (the shear-reversal angle may fall
-    behind or ahead of theta_m) and the rear mask is an array; without it the pieces and the
-    mask are static.
+    A rigid wheel on virgin soil has three: [theta2, lo], [lo, hi], [hi, theta1] with
+    lo, hi = min, max of theta_m and the third break (:func:`_third_break`); a tire's flat
+    zone and a rut's reloading break add pieces (sorted per point). Without ``split_reversal``
+    the two pieces [theta2, theta_m], [theta_m, theta1] (plus the extra breaks).
     """
-    xs, ws, rears = [], [], []
-    if split_reversal:
-        edges = jax.lax.optimization_barrier(_edges(p))
-        for k in range(edges.shape[-1] - 1):
-            a, b = edges[..., k], edges[..., k + 1]
-            x, w = rule.points(a, b, leading=True)
-            xs.append(x)
-            ws.append(w)
-            rears.append(jnp.broadcast_to(0.5 * (a + b) < p.theta_m, x.shape))
-        return (jnp.concatenate(xs, axis=0), jnp.concatenate(ws, axis=0),
-                jnp.concatenate(rears, axis=0))
-    fronts = list(p.front_breaks)
-    if len(fronts) == 2:
-        fronts = [jnp.minimum(fronts[0], fronts[1]), jnp.maximum(fronts[0], fronts[1])]
-    rear_edges = [p.theta2, *[front_to_rear(f, p.theta1, p.theta_m, p.theta2)
-                              for f in reversed(fronts)], p.theta_m]
-    front_edges = [p.theta_m, *fronts, p.theta1]
-    mask = []
-    for edges, is_rear in ((rear_edges, True), (front_edges, False)):
-        for a, b in zip(edges[:-1], edges[1:]):
-            x, w = rule.points(a, b, leading=True)
-            xs.append(x)
-            ws.append(w)
-            mask.extend([is_rear] * rule.size)
-    return jnp.concatenate(xs, axis=0), jnp.concatenate(ws, axis=0), tuple(mask)
+    fronts = _sorted_front_breaks(p)
+    if not split_reversal:
+        rear = [p.theta2, *[front_to_rear(f, p.theta1, p.theta_m, p.theta2)
+                            for f in reversed(fronts)], p.theta_m]
+        front = [p.theta_m, *fronts, p.theta1]
+        return ([_piece(p, a, b, True) for a, b in zip(rear[:-1], rear[1:])]
+                + [_piece(p, a, b, False) for a, b in zip(front[:-1], front[1:])])
+    third = _third_break(p)
+    if not fronts:
+        lo, hi = jnp.minimum(third, p.theta_m), jnp.maximum(third, p.theta_m)
+        return [_piece(p, p.theta2, lo, True), _piece(p, lo, hi, third < p.theta_m),
+                _piece(p, hi, p.theta1, False)]
+    rear = [front_to_rear(f, p.theta1, p.theta_m, p.theta2) for f in reversed(fronts)]
+    edges = [p.theta2, *rear, p.theta_m, *fronts, p.theta1, third]
+    shape = jnp.broadcast_shapes(*[jnp.shape(e) for e in edges])
+    stacked = jnp.sort(jnp.stack([jnp.broadcast_to(e, shape) for e in edges], axis=-1), axis=-1)
+    pieces = []
+    for k in range(len(edges) - 1):
+        a, b = stacked[..., k], stacked[..., k + 1]
+        pieces.append(_piece(p, a, b, 0.5 * (a + b) < p.theta_m))
+    return pieces
 
 
-def _on_nodes(p: _Patch, rule: Rule, split_reversal: bool, fn=None):
-    """Nodes x, weights w, cos x, sin x, 1 - cos x and fn(p, x, rear, 1 - cos x, x - sin x)
-    (a tuple of per-node arrays; default :func:`_stresses`) on the patch's quadrature nodes."""
-    fn = _stresses if fn is None else fn
-    x, w, rear = _nodes(p, rule, split_reversal)
-    vx, mx = vers_xms(x)
-    cx, sx = 1.0 - vx, x - mx
-    if isinstance(rear, tuple):  # static mask: the equivalent angle only on rear nodes
-        n_rear = sum(rear)
-        out_r = fn(p, x[:n_rear], True, vx[:n_rear], mx[:n_rear])
-        out_f = fn(p, x[n_rear:], False, vx[n_rear:], mx[n_rear:])
-        out = tuple(jnp.concatenate([a, b], axis=0) for a, b in zip(out_r, out_f))
-    else:
-        out = fn(p, x, rear, vx, mx)
-    return x, w, cx, sx, vx, out
+def node_sums(p: _Patch, rule: Rule, split_reversal: bool, integrand):
+    """Sums over the patch's quadrature nodes of ``integrand(p, x, w, vers_eq, vx, mx)``.
+
+    ``integrand`` returns a tuple of per-point arrays; x is the node angle, w its weight,
+    vers_eq the versine of its equivalent front angle, vx, mx = 1 - cos x, x - sin x. The
+    nodes of all pieces run in one loop whose body holds one node for every point: every
+    quantity has the points' own shape (no node axis), the per-point values are computed
+    once, and the compiled program holds the integrand once. The body is rematerialised
+    under reverse-mode differentiation (recomputing a node is cheaper than storing it).
+    """
+    pieces = _pieces(p, split_reversal)
+    shape = jnp.broadcast_shapes(*[jnp.shape(v) for pc in pieces for v in pc if v is not None])
+    dtype = jnp.result_type(*[v for pc in pieces for v in pc if v is not None])
+
+    def stack(values):
+        return jnp.stack([jnp.broadcast_to(jnp.asarray(v, dtype), shape) for v in values])
+    a = stack([pc[0] for pc in pieces])
+    h = stack([pc[1] - pc[0] for pc in pieces])
+    a_eq = stack([pc[0] if pc[2] is None else pc[2] for pc in pieces])
+    h_eq = stack([pc[1] - pc[0] if pc[2] is None else pc[3] - pc[2] for pc in pieces])
+    m = rule.size
+    nodes = jnp.asarray(np.tile(np.asarray(rule.nodes), len(pieces)), dtype)
+    weights = jnp.asarray(np.tile(np.asarray(rule.weights), len(pieces)), dtype)
+
+    def body(k, acc):
+        i = k // m
+        t, hk = nodes[k], h[i]
+        x = a[i] + hk * t
+        vx, mx = vers_xms(x)
+        v_eq = vers_xms(a_eq[i] + h_eq[i] * t)[0]
+        terms = integrand(p, x, hk * weights[k], v_eq, vx, mx)
+        return terms if acc is None else tuple(s + v for s, v in zip(acc, terms))
+
+    total = body(0, None)  # the first node sets the accumulators' shapes and dtypes
+    return jax.lax.fori_loop(1, m * len(pieces), jax.checkpoint(body), total)
 
 
 def tread_sine(p: _Patch, x, sx):
-    """sin theta where the contact is the rim, 0 on a tire's flat zone (nodes x).
+    """sin theta where the contact is the rim, 0 on a tire's flat zone (node x).
 
     The flat zone is the tread pressed flat on the soil it compacted to z_P: it lies
     horizontal, so its pressure P' acts vertically and its shear horizontally. The rim's
@@ -302,21 +322,30 @@ def tread_sine(p: _Patch, x, sx):
     """
     if p.flat_front is None:
         return sx
-    flat = (x > _e(p.flat_back)) & (x < _e(p.flat_front))
+    flat = (x > p.flat_back) & (x < p.flat_front)
     return jnp.where(flat, 0.0, sx)
+
+
+def _wheel_terms(need_all: bool):
+    """The integrand of :func:`_integrate` (W only, or W, DP, T, thrust)."""
+    def terms(p, x, w, v_eq, vx, mx):
+        sigma, j = _normal_and_displacement(p, x, v_eq, mx)
+        tau = p.soil.shear(p.soil, sigma, j)  # Janosi-Hanamoto by default, odd in j
+        cx, sx = 1.0 - vx, tread_sine(p, x, x - mx)
+        wt = w * tau
+        if not need_all:
+            return (w * sigma * cx + wt * sx,)
+        return (w * sigma * cx + wt * sx, wt * cx - w * sigma * sx, wt, wt * cx)
+    return terms
 
 
 def _integrate(p: _Patch, rule: Rule, need_all: bool = True, split_reversal: bool = True):
     """r b ∫ ... over the patch: returns (W, DP, T, thrust)."""
-    x, w, cx, sx, _, (sigma, tau) = _on_nodes(p, rule, split_reversal)
-    sx = tread_sine(p, x, sx)
-    W = jnp.sum(w * (sigma * cx + tau * sx), axis=0)
-    DP = T = H = 0.0
-    if need_all:
-        DP = jnp.sum(w * (tau * cx - sigma * sx), axis=0)
-        T = jnp.sum(w * tau, axis=0)
-        H = jnp.sum(w * tau * cx, axis=0)
+    sums = node_sums(p, rule, split_reversal, _wheel_terms(need_all))
     rb = p.radius * p.width
+    if not need_all:
+        return rb * sums[0], 0.0, 0.0, 0.0
+    W, DP, T, H = sums
     return rb * W, rb * DP, rb * p.radius * T, rb * H
 
 
@@ -354,9 +383,10 @@ class WongReece(ContactModel):
     c3 : [-], rear angle at zero slip as a fraction of theta1 (default 0)
     c4 : [-], its change with slip (default 0)
     exit_angle : theta2 at c3 = c4 = 0 [rad], in (-pi/2, 0]; 0 (no rear contact) by default
-    split_reversal : also split the patch where the shear displacement changes sign under a
-        braked wheel (:func:`shear_reversal_angle`; one more piece, needed for accuracy at
-        negative slip with a small K); ``False`` saves a third of the nodes when i >= 0
+    split_reversal : place the third break at the shear-reversal angle of a braked wheel (or
+        the longer piece's middle when driving; :func:`shear_reversal_angle`), needed for
+        accuracy at negative slip with a small K; ``False`` integrates the two pieces either
+        side of theta_m only (a third fewer nodes)
     """
 
     c1: float = 0.43
@@ -443,8 +473,10 @@ def wong_reece_stresses(soil, gear, theta, sinkage, slip, *, c1=0.43, c2=0.32, e
     dist = WongReece(c1=c1, c2=c2, exit_angle=exit_angle, c3=c3, c4=c4)
     p = _make_patch(dist, soil, gear, sinkage, slip, previous_sinkage)
     theta = jnp.asarray(theta)
-    sigma, tau = _stresses(p, theta, theta < _e(p.theta_m), *vers_xms(theta))
-    inside = (theta <= _e(p.theta1)) & (theta >= _e(p.theta2))
+    eq = jnp.where(theta < p.theta_m, rear_to_front(theta, p.theta1, p.theta_m, p.theta2), theta)
+    sigma, j = _normal_and_displacement(p, theta, vers_xms(eq)[0], vers_xms(theta)[1])
+    tau = p.soil.shear(p.soil, sigma, j)
+    inside = (theta <= p.theta1) & (theta >= p.theta2)
     return jnp.where(inside, sigma, 0.0), jnp.where(inside, tau, 0.0)
 
 
