@@ -105,6 +105,7 @@ __all__ = [
     "LocalTerrain",
     "ContactForces",
     "wheel_soil_forces",
+    "patch_forces",
     "parabola_normal_force",
     "reload_modulus",
     "VEHICLE_RULE",
@@ -256,6 +257,24 @@ def _pieces(rule: Rule, t_breaks):
             jnp.concatenate([w for _, w in pts], axis=-1))
 
 
+def _symmetric(rule: Rule) -> bool:
+    """Static: the rule's nodes and weights are mirror images about 1/2 (Gauss-Legendre is)."""
+    n, w = rule.nodes, rule.weights
+    return all(abs(n[k] + n[-1 - k] - 1.0) < 1e-12 and abs(w[k] - w[-1 - k]) < 1e-12
+               for k in range(len(n)))
+
+
+def _node_trig(u, symmetric: bool):
+    """cos u, sin u on the trailing node axis; for a node set symmetric about the patch centre
+    (u odd in the node index) only the first half is evaluated and mirrored."""
+    if not symmetric:
+        return jnp.cos(u), jnp.sin(u)
+    k = u.shape[-1] // 2
+    cu, su = jnp.cos(u[..., : u.shape[-1] - k]), jnp.sin(u[..., : u.shape[-1] - k])
+    return (jnp.concatenate([cu, cu[..., :k][..., ::-1]], axis=-1),
+            jnp.concatenate([su, -su[..., :k][..., ::-1]], axis=-1))
+
+
 def wheel_soil_forces(gear, soil, position, pitch, spin, velocity, terrain: LocalTerrain, *,
                       rule: Rule = VEHICLE_RULE, speed_eps: float = SPEED_EPS,
                       slip=None) -> ContactForces:
@@ -284,35 +303,51 @@ def wheel_soil_forces(gear, soil, position, pitch, spin, velocity, terrain: Loca
     :class:`ContactForces`
     """
     x, z = position
-    vx, vz = velocity
-    r, b = gear.radius, gear.width
-    half_pi = 0.5 * math.pi
-
+    r = gear.radius
     # Original profile: entry angle psi1 (eq. 42: the chord's slope is the local ground slope).
     tg = terrain.original_slope
     cg = jnp.cos(tg)
     zo = terrain.original_height + jnp.tan(tg) * (x - terrain.x)
     d_o = (z - zo) * cg
     a_o = entry_angle(r, r - d_o)
-    psi1 = tg - half_pi + a_o
+    psi1 = tg - 0.5 * math.pi + a_o
     # Current profile: actual exit angle psi2 (Fig. 13).
     tc = terrain.current_slope
     zc = terrain.current_height + jnp.tan(tc) * (x - terrain.x)
     d_c = (z - zc) * jnp.cos(tc)
-    a_c = entry_angle(r, r - d_c)
-    psi2 = tc - half_pi - a_c
+    psi2 = tc - 0.5 * math.pi - entry_angle(r, r - d_c)
+    return patch_forces(gear, soil, psi1, psi2, a_o, jnp.cos(psi1), jnp.sin(psi1), r - d_o,
+                        r - d_c, cg, terrain.rut_ahead, terrain.reload_modulus, spin, velocity,
+                        (jnp.cos(pitch), jnp.sin(pitch)), rule=rule, speed_eps=speed_eps,
+                        slip=slip)
+
+
+def patch_forces(gear, soil, psi1, psi2, a_o, c1, s1, sinkage, exit_penetration, cos_slope,
+                 rut_ahead, k_u, spin, velocity, pitch_cs, *, rule: Rule = VEHICLE_RULE,
+                 speed_eps: float = SPEED_EPS, slip=None) -> ContactForces:
+    """The stresses and resultants of :func:`wheel_soil_forces` once the patch is located:
+    entry and exit angles psi1, psi2 [rad], a_o = psi1 - theta_G + pi/2 [rad], c1, s1 = cos psi1,
+    sin psi1, the rim's lowest point below the original chord (``sinkage``) and below the current
+    line (``exit_penetration``) [m], cos theta_G, ``rut_ahead`` [m] and k_u [N/m^3] as in
+    :class:`LocalTerrain`, and (cos, sin) of the pitch; the other arguments as for
+    :func:`wheel_soil_forces`. Returns :class:`ContactForces`.
+    """
+    vx, vz = velocity
+    r, b = gear.radius, gear.width
     h = jnp.maximum(psi1 - psi2, 0.0)
     psi0 = psi1 - 0.5 * h
-    # Peak stress at the patch centre (eqs. 44, 48), capped by elastic reloading of a rut.
-    z_m = r * (jnp.sin(tg - psi0) - jnp.sin(tg - psi1))
+    c0, s0 = jnp.cos(psi0), jnp.sin(psi0)
+    # Peak stress at the patch centre (eqs. 44, 48), capped by elastic reloading of a rut:
+    # z_m = r [sin(theta_G - psi0) - sin(theta_G - psi1)] = r [cos(a_o - h/2) - cos a_o].
+    z_m = 2.0 * r * jnp.sin(a_o - 0.25 * h) * jnp.sin(0.25 * h)
     wr = spin * r
     speed = jnp.sqrt(vx * vx + vz * vz + speed_eps * speed_eps)
     D = jnp.maximum(jnp.abs(wr), speed)
     if slip is None:  # 1 - V/(omega r) driving, the skid form braking
         slip = jnp.clip((wr - vx) / D, -1.0, 1.0)
     virgin = soil.pressure_sinkage(soil, b, z_m, slip)
-    penetration = jnp.maximum(jnp.maximum(r - d_c, z_m - terrain.rut_ahead * cg), 0.0)
-    sigma_max = jnp.minimum(virgin, terrain.reload_modulus * penetration)
+    penetration = jnp.maximum(jnp.maximum(exit_penetration, z_m - rut_ahead * cos_slope), 0.0)
+    sigma_max = jnp.minimum(virgin, k_u * penetration)
 
     tire = _is_tire(gear)
     zero = jnp.zeros_like(sigma_max)
@@ -325,39 +360,41 @@ def wheel_soil_forces(gear, soil, position, pitch, spin, velocity, terrain: Loca
         breaks = [(zero, t_a), (t_b, zero + 1.0)]
     else:
         breaks = [(zero, zero + 1.0)]
-    t, w = _pieces(rule, breaks)
+    symmetric = _symmetric(rule)
     hh = h[..., None]
-    psi = psi1[..., None] - hh * t
-    cos_p, sin_p = jnp.cos(psi), jnp.sin(psi)
-    sigma = sigma_max[..., None] * 4.0 * t * (1.0 - t)
-
-    # Shear displacement (eq. 49 with the time base D, see the module docstring).
-    c1, s1 = _ex(jnp.cos(psi1)), _ex(jnp.sin(psi1))
-    wr_, vx_, vz_, D_ = _ex(wr), _ex(vx), _ex(vz), _ex(D)
-
-    def shear_disp(cp, sp, tt):
-        return (wr_ * r * hh * tt + r * (vx_ * (cp - c1) + vz_ * (sp - s1))) / D_
-
-    j = shear_disp(cos_p, sin_p, t)
+    c0_, s0_, c1_, s1_ = _ex(c0), _ex(s0), _ex(c1), _ex(s1)
+    wr_, vx_, vz_, D_, r_ = _ex(wr), _ex(vx), _ex(vz), _ex(D), _ex(r)
     soil_ = jax.tree_util.tree_map(_ex, soil)  # soil values against the trailing node axis
-    tau = soil.shear(soil_, sigma, j)
 
-    br = b * r
+    def at_nodes(t):  # cos, sin of psi - psi0 at t (psi = psi1 - h t); j there (eq. 49)
+        cu, su = _node_trig(hh * (0.5 - t), symmetric)
+        cos_p, sin_p = c0_ * cu - s0_ * su, s0_ * cu + c0_ * su
+        j = r_ * (wr_ * hh * t + vx_ * (cos_p - c1_) + vz_ * (sin_p - s1_)) / D_
+        return cu, su, j
+
+    t, w = _pieces(rule, breaks)
+    cu, su, j = at_nodes(t)
+    shape = t * (1.0 - t) * 4.0  # sigma / sigma_max
+    tau = soil.shear(soil_, sigma_max[..., None] * shape, j)
     wh = w * hh  # weights in psi
-    fx = -br * jnp.sum(wh * (sigma * cos_p + tau * sin_p), axis=-1)
-    fz = br * jnp.sum(wh * (-sigma * sin_p + tau * cos_p), axis=-1)
-    thrust = -br * jnp.sum(wh * tau * sin_p, axis=-1)
-    moment = br * r * jnp.sum(wh * tau, axis=-1)
+    # integrals over psi of tau (cos, sin)(psi - psi0), tau, and shape (cos, sin)(psi - psi0);
+    # the sine moment of a symmetric shape vanishes
+    tc_, ts_, t1 = (jnp.sum(wh * tau * v, -1) for v in (cu, su, 1.0))
+    gc = jnp.sum(wh * shape * cu, -1)
+    gs = zero if symmetric else jnp.sum(wh * shape * su, -1)
+    tau_sin, tau_cos = s0 * tc_ + c0 * ts_, c0 * tc_ - s0 * ts_
+    br = b * r
+    fx = -br * (sigma_max * (c0 * gc - s0 * gs) + tau_sin)
+    fz = br * (-sigma_max * (s0 * gc + c0 * gs) + tau_cos)
+    thrust = -br * tau_sin
+    moment = br * r * t1
     zone = zero
     if tire:
         # Flat zone (eqs. 67-69, 81-86): uniform P' on the chord; shear with sigma = P'.
         zone = q * h
-        c0, s0 = jnp.cos(psi0), jnp.sin(psi0)
         fn = 2.0 * br * p_lim * jnp.sin(0.5 * zone)
         tz, wz = _pieces(rule, [(t_a, t_b)])
-        pz = psi1[..., None] - hh * tz
-        jz = shear_disp(jnp.cos(pz), jnp.sin(pz), tz)
-        tauz = soil.shear(soil_, _ex(p_lim), jz)
+        tauz = soil.shear(soil_, _ex(p_lim), at_nodes(tz)[2])
         integral = jnp.sum(wz * hh * tauz, axis=-1)  # ∫ tau dpsi over the zone
         # 2 sin(zone/2) / zone, finite at zone = 0 (jnp.sinc is gradient-safe at 0).
         chord_ratio = jnp.sinc(zone / (2.0 * math.pi))
@@ -368,21 +405,12 @@ def wheel_soil_forces(gear, soil, position, pitch, spin, velocity, terrain: Loca
         moment = moment + r * jnp.cos(0.5 * zone) * ft
         sigma_max = jnp.minimum(sigma_max, p_lim)
 
-    ct, st = jnp.cos(pitch), jnp.sin(pitch)
-    return ContactForces(
-        force_x=fx * ct + fz * st,
-        force_z=-fx * st + fz * ct,
-        horizontal_force=fx,
-        vertical_force=fz,
-        shear_moment=moment,
-        thrust=thrust,
-        entry_angle=psi1,
-        exit_angle=psi2,
-        peak_pressure=sigma_max,
-        centre_depth=z_m,
-        sinkage=r - d_o,
-        flat_zone=zone,
-    )
+    ct, st = pitch_cs
+    return ContactForces(force_x=fx * ct + fz * st, force_z=-fx * st + fz * ct,
+                         horizontal_force=fx, vertical_force=fz, shear_moment=moment,
+                         thrust=thrust, entry_angle=psi1, exit_angle=psi2,
+                         peak_pressure=sigma_max, centre_depth=z_m, sinkage=sinkage,
+                         flat_zone=zone)
 
 
 @pytree_dataclass

@@ -60,12 +60,13 @@ from typing import Any
 import jax
 import jax.numpy as jnp
 
-from ..contact.miszklevitz import VEHICLE_RULE, wheel_soil_forces
+from ..contact.miszklevitz import VEHICLE_RULE
 from .params import GRAVITY, Vehicle
 from .powertrain import total_ratio, wheel_torque
-from .terrain import Terrain, local_terrain
+from .terrain import Terrain, wheel_contact
 
-__all__ = ["VehicleState", "Diagnostics", "hub_positions", "derivatives", "energy"]
+__all__ = ["VehicleState", "Diagnostics", "hub_positions", "axle_contacts", "derivatives",
+           "energy"]
 
 
 @jax.tree_util.register_dataclass
@@ -126,7 +127,10 @@ class Diagnostics:
 
 def hub_positions(vehicle: Vehicle, state: VehicleState):
     """Axle positions and velocities in inertial axes: (px, pz, vx, vz), each (2,) [m, m/s]."""
-    c, s = jnp.cos(state.pitch), jnp.sin(state.pitch)
+    return _hubs(vehicle, state, jnp.cos(state.pitch), jnp.sin(state.pitch))
+
+
+def _hubs(vehicle, state, c, s):
     a = jnp.asarray(vehicle.axle_x)
     e = jnp.asarray(vehicle.axle_z) + state.wheel_heave
     px = state.x + c * a - s * e
@@ -136,6 +140,29 @@ def hub_positions(vehicle: Vehicle, state: VehicleState):
     vx = state.vx + w * (-s * a - c * e) - s * zd
     vz = state.vz + w * (c * a - s * e) + c * zd
     return px, pz, vx, vz
+
+
+def axle_contacts(vehicle: Vehicle, terrain: Terrain, table, current, state: VehicleState,
+                  pitch_cs, *, rule=VEHICLE_RULE):
+    """Soil forces on one wheel of each axle ((2,) fields, front then rear) and the (2,) cosine
+    and sine of the ground slope under them (:func:`jaxterra.vehicle.terrain.wheel_contact`).
+
+    One contact computation per axle on that axle's own scalars (hub position and velocity as
+    in :func:`hub_positions`): under ``vmap`` every array is then (batch,), which the CPU
+    vectorises better than (batch, 2).
+    """
+    c, s = pitch_cs
+    w = state.pitch_rate
+    out = []
+    for i, gear in enumerate((vehicle.front_wheel, vehicle.rear_wheel)):
+        a = jnp.asarray(vehicle.axle_x)[i]
+        e = jnp.asarray(vehicle.axle_z)[i] + state.wheel_heave[..., i]
+        zd = state.wheel_heave_rate[..., i]
+        hub = (state.x + c * a - s * e, state.z + s * a + c * e)
+        vel = (state.vx + w * (-s * a - c * e) - s * zd, state.vz + w * (c * a - s * e) + c * zd)
+        out.append(wheel_contact(terrain, table, current, gear, hub, vel, state.spin, pitch_cs,
+                                 rule=rule))
+    return jax.tree_util.tree_map(lambda u, v: jnp.stack([u, v], axis=-1), *out)
 
 
 def _spin_inertia(vehicle: Vehicle, gear):
@@ -201,27 +228,15 @@ def derivatives(vehicle: Vehicle, terrain: Terrain, table, current, gear, thrott
     c, s = jnp.cos(state.pitch), jnp.sin(state.pitch)
     a = jnp.asarray(vehicle.axle_x)
     e = jnp.asarray(vehicle.axle_z) + state.wheel_heave
-    px, pz, hvx, hvz = hub_positions(vehicle, state)
+    _, _, hvx, hvz = _hubs(vehicle, state, c, s)
     nw = vehicle.wheels_per_axle
     m = jnp.asarray(vehicle.unsprung_mass)
     w, zd = state.pitch_rate, state.wheel_heave_rate
 
-    fx, fz, mt, diag = [], [], [], []
-    for i, wheel in enumerate((vehicle.front_wheel, vehicle.rear_wheel)):
-        lt, soil = local_terrain(terrain, table, current, px[i], pz[i], wheel.radius)
-        cf = wheel_soil_forces(wheel, soil, (px[i], pz[i]), state.pitch, state.spin,
-                               (hvx[i], hvz[i]), lt, rule=rule)
-        fx.append(nw * cf.horizontal_force)
-        fz.append(nw * cf.vertical_force)
-        mt.append(nw * cf.shear_moment)
-        v_along = hvx[i] * jnp.cos(lt.original_slope) + hvz[i] * jnp.sin(lt.original_slope)
-        wr = state.spin * wheel.radius
-        ok = jnp.abs(wr) > 1e-6
-        slip = jnp.where(ok, 1.0 - v_along / jnp.where(ok, wr, 1.0), 0.0)
-        diag.append((cf, slip))
-    fx = jnp.stack(fx)
-    fz = jnp.stack(fz)
-    mt = jnp.stack(mt)
+    cf, (cg, sg) = axle_contacts(vehicle, terrain, table, current, state, (c, s), rule=rule)
+    fx = nw * cf.horizontal_force
+    fz = nw * cf.vertical_force
+    mt = nw * cf.shear_moment
 
     # bias accelerations dJ/dt q' of each axle
     bx = w * w * (-c * a + s * e) + 2.0 * w * zd * (-c)
@@ -249,17 +264,18 @@ def derivatives(vehicle: Vehicle, terrain: Terrain, table, current, gear, thrott
         x=state.vx, z=state.vz, pitch=w, wheel_heave=zd,
         vx=qdd[0], vz=qdd[1], pitch_rate=qdd[2], wheel_heave_rate=qdd[3:5], spin=spin_dot,
     )
-    ct, st = c, s
-    cfs = [dg[0] for dg in diag]
+    v_along = hvx * cg + hvz * sg
+    wr = state.spin * jnp.stack([vehicle.front_wheel.radius, vehicle.rear_wheel.radius])
+    ok = jnp.abs(wr) > 1e-6
     dgn = Diagnostics(
-        sinkage=jnp.stack([cf.sinkage for cf in cfs]),
-        slip=jnp.stack([dg[1] for dg in diag]),
-        force_x=fx * ct + fz * st,
-        force_z=-fx * st + fz * ct,
+        sinkage=cf.sinkage,
+        slip=jnp.where(ok, 1.0 - v_along / jnp.where(ok, wr, 1.0), 0.0),
+        force_x=fx * c + fz * s,
+        force_z=-fx * s + fz * c,
         shear_moment=mt,
-        entry_angle=jnp.stack([cf.entry_angle for cf in cfs]),
-        exit_angle=jnp.stack([cf.exit_angle for cf in cfs]),
-        peak_pressure=jnp.stack([cf.peak_pressure for cf in cfs]),
+        entry_angle=cf.entry_angle,
+        exit_angle=cf.exit_angle,
+        peak_pressure=cf.peak_pressure,
         engine_speed=engine_speed,
         drive_torque=drive,
     )

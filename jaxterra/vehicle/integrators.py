@@ -61,6 +61,11 @@ def rk4_step(f, t, y, h, k1=None):
     ``k1 = f(t, y)`` may be passed if already computed. The four stages run in a
     ``lax.fori_loop``, so ``f`` is traced (and compiled) once, not four times.
     """
+    return _rk4(f, t, y, h, k1)[0]
+
+
+def _rk4(f, t, y, h, k1=None):
+    """(y_{n+1}, k1) of :func:`rk4_step`."""
     a = jnp.asarray(_RK4_A)
     b = jnp.asarray(_RK4_B)
     start = 0
@@ -71,15 +76,16 @@ def rk4_step(f, t, y, h, k1=None):
     acc0 = _tm(lambda y_, k_: y_ + (h * _RK4_B[0]) * k_, y, k1) if start else y
 
     def stage(i, carry):
-        k_prev, acc = carry
+        k_prev, first, acc = carry
         ai = a[i]
         yi = _tm(lambda y_, k_: y_ + (ai * h) * k_, y, k_prev)
         k = f(t + ai * h, yi)
+        first = _tm(lambda u, v: jnp.where(i == 0, u, v), k, first)
         acc = _tm(lambda s_, k_: s_ + (b[i] * h) * k_, acc, k)
-        return k, acc
+        return k, first, acc
 
-    _, acc = jax.lax.fori_loop(start, 4, stage, (k1, acc0))
-    return acc
+    _, k1, acc = jax.lax.fori_loop(start, 4, stage, (k1, k1, acc0))
+    return acc, k1
 
 
 @jax.tree_util.register_dataclass
@@ -104,6 +110,10 @@ def hamming_init(y) -> HammingCarry:
 def hamming_step(f, t, y, h, carry: HammingCarry, step):
     """One step of the modified Hamming method (RK4 for steps 0, 1, 2).
 
+    The two evaluations of the predictor-corrector, f_n = f(t_n, y_n) and f(t_{n+1}, m_{n+1}),
+    run in a ``lax.fori_loop`` of two stages, so ``f`` is traced once there and once in the
+    RK4 start (the other branch of the ``lax.cond``).
+
     Parameters
     ----------
     f : right-hand side f(t, y) -> pytree like y
@@ -116,22 +126,31 @@ def hamming_step(f, t, y, h, carry: HammingCarry, step):
     -------
     (y_{n+1}, new carry)
     """
-    fn = f(t, y)
-
     def start(_):
-        return rk4_step(f, t, y, h, k1=fn), _tm(jnp.zeros_like, y)
+        y_new, fn = _rk4(f, t, y, h)
+        return y_new, fn, _tm(jnp.zeros_like, y)
+
+    def predictor(fn):
+        return _tm(lambda y3, a, b, c: y3 + (4.0 * h / 3.0) * (2.0 * a - b + 2.0 * c),
+                   carry.y3, fn, carry.f1, carry.f2)
 
     def pece(_):
-        p = _tm(lambda y3, a, b, c: y3 + (4.0 * h / 3.0) * (2.0 * a - b + 2.0 * c),
-                carry.y3, fn, carry.f1, carry.f2)
-        mod = _tm(lambda p_, pc: p_ - (112.0 / 121.0) * pc, p, carry.pc)
-        fm = f(t + h, mod)
+        def stage(i, c):  # f_n at y_n, then f at the modified predictor m_{n+1}
+            fn, _ = c
+            mod = _tm(lambda p_, pc, y_: jnp.where(i == 0, y_, p_ - (112.0 / 121.0) * pc),
+                      predictor(fn), carry.pc, y)
+            k = f(t + i * h, mod)
+            return _tm(lambda u, v: jnp.where(i == 0, u, v), k, fn), k
+
+        zeros = _tm(jnp.zeros_like, y)
+        fn, fm = jax.lax.fori_loop(0, 2, stage, (zeros, zeros))
+        p = predictor(fn)
         corr = _tm(lambda y0, y2, a, b, c: (9.0 * y0 - y2) / 8.0
                    + (3.0 * h / 8.0) * (a + 2.0 * b - c), y, carry.y2, fm, fn, carry.f1)
         y_new = _tm(lambda c_, p_: c_ + (9.0 / 121.0) * (p_ - c_), corr, p)
-        return y_new, _tm(lambda p_, c_: p_ - c_, p, corr)
+        return y_new, fn, _tm(lambda p_, c_: p_ - c_, p, corr)
 
-    y_new, pc = jax.lax.cond(step < 3, start, pece, None)
+    y_new, fn, pc = jax.lax.cond(step < 3, start, pece, None)
     new = HammingCarry(y1=y, y2=carry.y1, y3=carry.y2, f1=fn, f2=carry.f1, pc=pc)
     return y_new, new
 

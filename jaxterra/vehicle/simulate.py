@@ -7,7 +7,9 @@ is (front first, so the rear wheel runs in the front wheel's rut; :func:`terrain
 the shift logic (unless the gear is fixed). The loop is a ``lax.scan`` over saved points around an
 inner ``lax.scan`` over ``save_every`` steps whose body is wrapped in ``jax.checkpoint``, so
 reverse-mode gradients store one carry per step (not every intermediate of every stage) and the
-saved trajectory has n_steps / save_every + 1 points whatever the number of steps.
+saved trajectory has n_steps / save_every + 1 points whatever the number of steps. The state is
+raveled into one vector for the integrator, whose right-hand side is traced once per kind of
+step (the RK4 start and the predictor-corrector); the diagnostics are traced once more.
 
 The carry holds the state, the current profile (N,), the gear and the integrator's back values;
 ``simulate`` is a pure function of pytrees, so it ``vmap``s over vehicles, soils, terrains and
@@ -26,6 +28,7 @@ from typing import Any
 
 import jax
 import jax.numpy as jnp
+from jax.flatten_util import ravel_pytree
 
 from .. import status as _status
 from ..contact.miszklevitz import VEHICLE_RULE, Miszklevitz
@@ -35,7 +38,7 @@ from .dynamics import Diagnostics, VehicleState, derivatives, hub_positions
 from .integrators import METHODS, hamming_init, hamming_step, rk4_step
 from .params import Vehicle
 from .powertrain import shift_gear
-from .terrain import Terrain, _locate, _soil_table, press
+from .terrain import Terrain, _locate, _soil_table, ground_slope, press
 
 __all__ = ["Trajectory", "simulate", "rest_state"]
 
@@ -75,26 +78,36 @@ class Trajectory:
         return jnp.sqrt(self.state.vx ** 2 + self.state.vz ** 2)
 
 
-def _step_fn(vehicle, terrain, table, throttle, rule, method, fixed_gear):
+#: the right-hand side as a jitted function: traced once for its call sites in one simulate
+_derivatives = jax.jit(derivatives, static_argnames=("rule",))
+
+
+def _step_fn(vehicle, terrain, table, throttle, rule, method, fixed_gear, unravel):
+    """The step on the state raveled into one vector (``unravel`` rebuilds the VehicleState), so
+    the integrator's arithmetic is a few vector operations, not one per field."""
     def f_of(current, gear):
         def f(t, y):
-            return derivatives(vehicle, terrain, table, current, gear, throttle, y,
-                               rule=rule)[0]
+            d = _derivatives(vehicle, terrain, table, current, gear, throttle, unravel(y),
+                            rule=rule)[0]
+            return ravel_pytree(d)[0]
         return f
+
+    front, rear = vehicle.front_wheel, vehicle.rear_wheel
+    same = jax.tree_util.tree_structure(front) == jax.tree_util.tree_structure(rear)
+    stacked = jax.tree_util.tree_map(lambda u, v: jnp.stack([u, v]), front, rear) if same \
+        else None
 
     def press_all(current, y_old, y_new):
         px0, pz0, _, _ = hub_positions(vehicle, y_old)
         px, pz, _, _ = hub_positions(vehicle, y_new)
-        for i, wheel in enumerate((vehicle.front_wheel, vehicle.rear_wheel)):
-            r = wheel.radius
-            i_m, t_m = _locate(terrain, px[i] - 0.3 * r)
-            i_p, t_p = _locate(terrain, px[i] + 0.3 * r)
-            orig = terrain.original
-            zm = orig[i_m] * (1 - t_m) + orig[i_m + 1] * t_m
-            zp = orig[i_p] * (1 - t_p) + orig[i_p + 1] * t_p
-            slope = jnp.arctan2(zp - zm, 0.6 * r)
+        r = jnp.stack([front.radius, rear.radius])
+        rise, run, _ = ground_slope(terrain, px, r)
+        slope = jnp.arctan2(rise, run)
+        if same:  # both wheels at once (a scatter-min: the same as front, then rear)
+            return press(terrain, table, current, (px0, pz0), (px, pz), stacked, slope)
+        for i, wheel in enumerate((front, rear)):
             current = press(terrain, table, current, (px0[i], pz0[i]), (px[i], pz[i]), wheel,
-                            slope)
+                            slope[i])
         return current
 
     def step(carry, k, dt):
@@ -105,9 +118,10 @@ def _step_fn(vehicle, terrain, table, throttle, rule, method, fixed_gear):
             y_new = rk4_step(f, t, y, dt)
         else:
             y_new, hc = hamming_step(f, t, y, dt, hc, k)
-        current = press_all(current, y, y_new)
+        s_new = unravel(y_new)
+        current = press_all(current, unravel(y), s_new)
         if fixed_gear is None:
-            gear = shift_gear(vehicle.powertrain, gear, y_new.spin + y_new.pitch_rate)
+            gear = shift_gear(vehicle.powertrain, gear, s_new.spin + s_new.pitch_rate)
         return (y_new, current, gear, hc)
 
     return step
@@ -118,10 +132,11 @@ def _step_fn(vehicle, terrain, table, throttle, rule, method, fixed_gear):
 def _simulate(vehicle, terrain, initial_state, dt, throttle, initial_gear, *, n_steps,
               save_every, method, fixed_gear, rule):
     table = _soil_table(terrain)
-    step = _step_fn(vehicle, terrain, table, throttle, rule, method, fixed_gear)
     dt = jnp.asarray(dt)
     gear0 = jnp.asarray(initial_gear if fixed_gear is None else fixed_gear, jnp.int32)
     y0 = jax.tree_util.tree_map(lambda v: jnp.asarray(v, dtype=dt.dtype), initial_state)
+    y0, unravel = ravel_pytree(y0)
+    step = _step_fn(vehicle, terrain, table, throttle, rule, method, fixed_gear, unravel)
     hc = hamming_init(y0)
     n_save = n_steps // save_every
 
@@ -130,21 +145,23 @@ def _simulate(vehicle, terrain, initial_state, dt, throttle, initial_gear, *, n_
         return step(carry, k, dt), None
 
     def diag(y, current, g):
-        return derivatives(vehicle, terrain, table, current, g, throttle, y, rule=rule)[1]
+        return _derivatives(vehicle, terrain, table, current, g, throttle, unravel(y),
+                           rule=rule)[1]
+
+    def chunk(carry, s):
+        return jax.lax.scan(inner, carry, s * save_every + jnp.arange(save_every))[0]
 
     def outer(carry, s):
-        ks = s * save_every + jnp.arange(save_every)
-        carry, _ = jax.lax.scan(inner, carry, ks)
-        return carry, (carry[0], carry[2], diag(carry[0], carry[1], carry[2]))
+        # the saved point s (diagnostics at its state), then the save_every steps to point s + 1
+        # (none after the last point: one trace of the step and one of the diagnostics)
+        out = (carry[0], carry[2], diag(carry[0], carry[1], carry[2]))
+        carry = jax.lax.cond(s < n_save, chunk, lambda c, _: c, carry, s)
+        return carry, out
 
     carry0 = (y0, terrain.current, gear0, hc)
-    carry, (states, gears, diags) = jax.lax.scan(outer, carry0, jnp.arange(n_save))
+    carry, (states, gears, diags) = jax.lax.scan(outer, carry0, jnp.arange(n_save + 1))
     y_end, current, _, _ = carry
-    d0 = diag(y0, terrain.current, gear0)
-    cat = functools.partial(jax.tree_util.tree_map, lambda a, b: jnp.concatenate([a[None], b]))
-    states = cat(y0, states)
-    diags = cat(d0, diags)
-    gears = jnp.concatenate([gear0[None], gears])
+    y_end, states = unravel(y_end), jax.vmap(unravel)(states)
     times = dt * save_every * jnp.arange(n_save + 1)
     finite = jnp.all(jnp.stack([jnp.all(jnp.isfinite(x)) for x in
                                 jax.tree_util.tree_leaves((states, current))]))

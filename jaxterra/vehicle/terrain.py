@@ -40,11 +40,13 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
+from .._math import safe_sqrt
 from ..contact.geometry import entry_angle
-from ..contact.miszklevitz import LocalTerrain, reload_modulus
+from ..contact.miszklevitz import VEHICLE_RULE, LocalTerrain, patch_forces, reload_modulus
 from ..soil import Soil, check_range, is_concrete
 
-__all__ = ["Terrain", "local_terrain", "press", "soil_at", "UPDATE_WINDOW"]
+__all__ = ["Terrain", "local_terrain", "wheel_contact", "ground_slope", "press", "soil_at",
+           "UPDATE_WINDOW"]
 
 #: nodes a rim's lowest point may pass in one step (a wheel may travel at most this many node
 #: spacings per step: 2 x 2 cm per ms is 40 m/s). A wheel that stands still or backs up leaves
@@ -250,6 +252,71 @@ def local_terrain(terrain: Terrain, table, current, hub_x, hub_z, radius):
     return lt, soil
 
 
+def ground_slope(terrain: Terrain, hub_x, radius):
+    """Chord of the original profile through x_h -/+ 0.3 r: (rise, run 0.6 r, height at x_h) [m].
+
+    The slope is theta_G = atan2(rise, run) (eq. 42 of [1]_); one gather for any shape of x_h.
+    """
+    r = radius
+    u = jnp.stack([hub_x - 0.3 * r, hub_x + 0.3 * r])
+    i, t = _locate(terrain, u)
+    z = _interp(terrain.original, i, t)
+    return z[1] - z[0], 0.6 * r, 0.5 * (z[0] + z[1])
+
+
+def wheel_contact(terrain: Terrain, table, current, gear, hub, velocity, spin, pitch_cs, *,
+                  rule=VEHICLE_RULE):
+    """Soil forces on the wheels at hubs (x_h, z_h) over the terrain, and their ground slope.
+
+    The lookups of :func:`local_terrain` and the patch of
+    :func:`jaxterra.contact.miszklevitz.wheel_soil_forces`, fused: the chord slopes are used by
+    their sine and cosine (no arctangent then cosine again), the entry angle is located once
+    and the profile is read with one gather per stage. Any leading shape (a wheel per element,
+    ``gear`` fields broadcast against it).
+
+    Parameters
+    ----------
+    terrain, table, current : as for :func:`local_terrain`
+    gear : the wheels (``RigidWheel`` or ``FlexibleTire``, fields broadcasting with the hubs)
+    hub, velocity : (x, z) of each axle [m] and its velocity [m/s]
+    spin : omega [rad/s]; pitch_cs : (cos theta, sin theta) of the hull pitch
+
+    Returns
+    -------
+    (:class:`jaxterra.contact.miszklevitz.ContactForces`, (cos theta_G, sin theta_G))
+    """
+    hub_x, hub_z = hub
+    r = gear.radius
+    half_pi = 0.5 * math.pi
+    rise, run, zo = ground_slope(terrain, hub_x, r)
+    length = jnp.sqrt(rise * rise + run * run)
+    cg, sg = run / length, rise / length
+    tg = jnp.arctan2(rise, run)
+    sink = r - (hub_z - zo) * cg                   # the rim's lowest point below the chord
+    hs = jnp.clip(sink / (2.0 * r), 0.0, 1.0)
+    a_o = entry_angle(r, sink)
+    psi1 = tg - half_pi + a_o
+    ca, sa = 1.0 - 2.0 * hs, 2.0 * safe_sqrt(hs * (1.0 - hs))   # cos, sin of a_o
+    c1, s1 = sg * ca + cg * sa, sg * sa - cg * ca                 # cos, sin of psi1
+    # the entry point (rut ahead) and the current line just behind the lowest point, one gather
+    x_b = hub_x + r * sg
+    xs = jnp.stack([hub_x + r * c1, x_b - 0.25 * r, x_b - 0.5 * r])
+    i, t = _locate(terrain, xs)
+    zc = _interp(current, i, t)
+    rut_ahead = jnp.maximum(_interp(terrain.original, i[0], t[0]) - zc[0], 0.0)
+    dzc, dxc = zc[1] - zc[2], xs[1] - xs[2]
+    lc = jnp.sqrt(dzc * dzc + dxc * dxc)
+    tc = jnp.arctan2(dzc, dxc)
+    # the current line's height at the hub, and the rim's penetration below it
+    exit_pen = r - (hub_z - zc[1] - dzc / dxc * (hub_x - xs[1])) * (dxc / lc)
+    psi2 = tc - half_pi - entry_angle(r, exit_pen)
+    i_h, t_h = _locate(terrain, hub_x)
+    soil = soil_at(table, i_h, t_h)
+    cf = patch_forces(gear, soil, psi1, psi2, a_o, c1, s1, sink, exit_pen, cg, rut_ahead,
+                      soil.k_unload, spin, velocity, pitch_cs, rule=rule)
+    return cf, (cg, sg)
+
+
 def press(terrain: Terrain, table, current, hub_old, hub_new, gear, slope=0.0, *,
           window: int = UPDATE_WINDOW):
     """The current profile after a wheel moved from ``hub_old`` to ``hub_new`` in one step.
@@ -267,8 +334,9 @@ def press(terrain: Terrain, table, current, hub_old, hub_new, gear, slope=0.0, *
     terrain : the static profile
     table : per-node soil table
     current : (N,) current heights [m]
-    hub_old, hub_new : (x, z) of the axle at the start and end of the step [m]
-    gear : the wheel (radius, width; a tire's limit pressure)
+    hub_old, hub_new : (x, z) of the axle at the start and end of the step [m]; any leading
+        shape (several wheels pressed at once)
+    gear : the wheel (radius, width; a tire's limit pressure), fields broadcasting with them
     slope : local slope of the original profile [rad]
     window : static number of nodes a wheel may pass in one step
 
@@ -277,25 +345,30 @@ def press(terrain: Terrain, table, current, hub_old, hub_new, gear, slope=0.0, *
     (N,) new current heights [m]
     """
     n = terrain.size
-    r, b = gear.radius, gear.width
+    r = gear.radius
     sn, cs = jnp.sin(slope), jnp.cos(slope)
     xb0, zb0 = hub_old[0] + r * sn, hub_old[1] - r * cs
     xb1, zb1 = hub_new[0] + r * sn, hub_new[1] - r * cs
     first = jnp.floor((xb0 - terrain.start) / terrain.spacing).astype(jnp.int32) + 1
-    idx = first + jnp.arange(window, dtype=jnp.int32)
+    idx = first[..., None] + jnp.arange(window, dtype=jnp.int32)
     gi = jnp.clip(idx, 0, n - 1)
     xj = terrain.start + terrain.spacing * gi
+    xb0, zb0, xb1, zb1 = (jnp.asarray(v)[..., None] for v in (xb0, zb0, xb1, zb1))
     crossed = (idx >= 0) & (idx < n) & (xj > xb0) & (xj <= xb1)
     span = xb1 - xb0
     frac = jnp.where(crossed, (xj - xb0) / jnp.where(span > 0, span, 1.0), 0.0)
     zb = zb0 + (zb1 - zb0) * frac
     zo = terrain.original[gi]
     soil = table.soil(table.rows(gi))  # the soil of each crossed node
+    gear_ = jax.tree_util.tree_map(lambda v: jnp.asarray(v)[..., None], gear)
+    b = gear_.width
     law = soil.pressure_sinkage
     p = law(soil, b, zo - zb)
     if hasattr(gear, "inflation_pressure"):
-        p_lim = gear.inflation_pressure + getattr(gear, "carcass_pressure", 0.0)
+        p_lim = gear_.inflation_pressure + getattr(gear_, "carcass_pressure", 0.0)
         p = jnp.minimum(p, p_lim)
         zb = jnp.maximum(zb, zo - law.sinkage(soil, b, p_lim))
-    new = jnp.minimum(current[gi], zb + p / soil.k_unload)
-    return current.at[jnp.where(crossed, gi, n)].set(new, mode="drop")
+    # min with the current heights: a scatter-min, so that wheels pressing the same node in
+    # one step compose as the sequence of their presses
+    new = zb + p / soil.k_unload
+    return current.at[jnp.where(crossed, gi, n).ravel()].min(new.ravel(), mode="drop")
