@@ -108,7 +108,7 @@ def ceiling(m=10_000_000, repeat=3):
         sigma = 4e6 * jnp.exp(0.8 * jnp.log(jnp.maximum(local, 1e-9)))
         j = RADIUS * (0.2 * (0.6 - x) + 0.8 * (0.035 - mx))
         tau = (800.0 + 0.6 * sigma) * -jnp.expm1(-j / 0.02)
-        return jnp.sum(1e-3 * (sigma * (1.0 - vx) + tau * (x - mx)))
+        return 1e-3 * (sigma * (1.0 - vx) + tau * (x - mx))  # elementwise: one fused loop
 
     jax.block_until_ready(nodes(x))
     best = np.inf
@@ -162,7 +162,7 @@ def baseline_points_per_cpu_s(src, n, repeat=3):
     import subprocess
     env = dict(os.environ, PYTHONPATH=os.path.abspath(src))
     out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True,
-                         check=True).stdout.split()
+                         check=True, cwd=os.path.abspath(src)).stdout.split()
     return float(out[0]), out[1]
 
 

@@ -64,16 +64,20 @@ from .operating_point import OperatingPoint
 from .quadrature import DEFAULT_PATCH_RULE, Rule
 
 __all__ = ["steady_state", "performance_curve", "DEFAULT_NEWTON_STEPS", "bekker_wheel_sinkage",
-           "tractive_efficiency", "DEFAULT_ROBUST_STEPS"]
+           "tractive_efficiency", "DEFAULT_ROBUST_STEPS",
+           "DEFAULT_STEERED_STEPS"]
 
 #: Steps of the sinkage solve for a rigid wheel on virgin soil (each one evaluation of the
 #: vertical force): on the distribution of ``benchmarks/steady_state.py`` (float32) 4 reach the
 #: float32 floor (max abs(dDP)/W 8e-7 against a converged float64 solve; 3 leave 1.8e-5).
 DEFAULT_NEWTON_STEPS = 4
 #: Steps where Bekker's rigid-wheel start lies farther from the root: a flexible tire (its flat
-#: zone), a rut (``previous_sinkage``; 4 steps leave a relative torque error of 1.4e-4, 6 below
-#: 1e-11) and a slip angle (the side-sinkage law; a buried wheel is recognised as such).
+#: zone) and a rut (``previous_sinkage``; 4 steps leave a relative torque error of 1.4e-4, 6
+#: below 1e-11).
 DEFAULT_ROBUST_STEPS = 8
+#: Steps at a slip angle (the side-sinkage law moves the root; with 6 a wheel that cannot carry
+#: its load is recognised as buried, tests/test_steering.py).
+DEFAULT_STEERED_STEPS = 6
 #: Relative residual |W - load| / load under which a point counts as converged.
 DEFAULT_RTOL = 1e-4
 
@@ -379,9 +383,9 @@ def _steps(newton_steps, gear, model, previous_sinkage):
     """The step count: the given one, else the measured default for this kind of solve."""
     if newton_steps is not None:
         return newton_steps
-    plain = (previous_sinkage is None and not isinstance(gear, FlexibleTire)
-             and not isinstance(model, Steering))
-    return DEFAULT_NEWTON_STEPS if plain else DEFAULT_ROBUST_STEPS
+    if previous_sinkage is not None or isinstance(gear, FlexibleTire):
+        return DEFAULT_ROBUST_STEPS
+    return DEFAULT_STEERED_STEPS if isinstance(model, Steering) else DEFAULT_NEWTON_STEPS
 
 
 def _validate(load, slip, previous_sinkage, slope=None, newton_steps=1):
@@ -417,8 +421,8 @@ def steady_state(soil, gear, load, slip, *, distribution=None,
     rule : static quadrature rule applied on each piece of the contact patch
     newton_steps : fixed number of safeguarded (quasi-)Newton steps, each one evaluation of
         the vertical force (static, >= 1); ``None``: :data:`DEFAULT_NEWTON_STEPS` for a
-        rigid wheel on virgin soil, :data:`DEFAULT_ROBUST_STEPS` for a tire, on a rut or at a
-        slip angle
+        rigid wheel on virgin soil, :data:`DEFAULT_STEERED_STEPS` at a slip angle,
+        :data:`DEFAULT_ROBUST_STEPS` for a tire or on a rut
     method : ``"secant"`` (default: quasi-Newton, the slope from the last two iterates, one
         force evaluation per step) or ``"newton"`` (the slope by forward-mode differentiation,
         about twice the cost per step); both on g(u) = log W - log load, u = log(z0 - z_f)
