@@ -1,7 +1,8 @@
 """Fitting benchmark: jaxterra's vmappable Levenberg-Marquardt vs scipy.optimize.least_squares.
 
 * one 6-parameter fit (c, phi, k_c, k_phi, n, K) of a rigid wheel, two widths x two loads,
-  drawbar pull + sinkage + torque at 5 slips (20 operating points), time after compile;
+  drawbar pull + sinkage + torque at 5 slips (20 operating points), time after compile, and
+  the compile time of the fit (first call less a compiled call: ``six_param_compile_s``);
 * a 1,000-curve batched fit (one vmapped call; c, phi, k_phi, n, K free, k_c fixed, one test per
   curve: DP + sinkage + torque at 6 slips), compile and run times;
 * the cost of one gradient of the loss against one forward evaluation (and of the
@@ -82,6 +83,8 @@ def main(argv=None):
     t0 = time.perf_counter()
     r = fit_soil(tests, NAMES, start=START, max_iter=50)
     res["six_param_fit_s"] = time.perf_counter() - t0
+    # compilation (and tracing) of the fit: the first call less a compiled call
+    res["six_param_compile_s"] = res["six_param_first_call_s"] - res["six_param_fit_s"]
     res["six_param_iterations"] = int(r.iterations)
     res["six_param_status"] = r.status_text
     res["six_param_max_rel_error"] = float(np.max(np.abs(

@@ -168,6 +168,7 @@ def main() -> None:
         "newton_steps": args.newton_steps or DEFAULT_NEWTON_STEPS,
         "compile_plus_first_chunk_s": round(compile_s, 2),
         "runs": runs,
+        "wall_s_1e6": next((r["seconds"] for r in runs if r["n_samples"] == 10**6), None),
         "scaling_efficiency": round(rates[-1] / rates[0], 3),
         "peak_rss_mb": round(rss_mb, 1),
         "steady_state_defaults": default,

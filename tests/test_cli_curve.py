@@ -1,15 +1,14 @@
-"""``jaxterra curve`` end to end, through a real subprocess."""
+"""``jaxterra curve`` end to end, run in process (:mod:`_cli`; the help examples test keeps a
+real subprocess)."""
 
 from __future__ import annotations
 
 import csv
-import os
-import subprocess
-import sys
 
 import jax.numpy as jnp
 import numpy as np
 import pytest
+from _cli import run_cli
 
 from jaxterra.gear import FlexibleTire, RigidWheel
 from jaxterra.soil import Soil
@@ -20,9 +19,7 @@ SOIL_ARGS = ["--c", "1000", "--phi-deg", "30", "--k-c", "5000", "--k-phi", "8e5"
 
 
 def cli(*args, cwd=None):
-    env = dict(os.environ, MPLBACKEND="Agg", JAX_PLATFORMS="cpu")
-    return subprocess.run([sys.executable, "-m", "jaxterra", "curve", *args], capture_output=True,
-                          text=True, env=env, cwd=cwd, timeout=300)
+    return run_cli("curve", *args, cwd=cwd)
 
 
 def test_curve_table_plot_and_csv(tmp_path):

@@ -1,21 +1,18 @@
-"""``jaxterra demo`` (the README's main job) end to end, through a real subprocess."""
+"""``jaxterra demo`` (the README's main job) end to end, run in process (:mod:`_cli`; the
+process itself is tested by ``tests/test_cli_help.py``)."""
 
 from __future__ import annotations
 
 import json
-import os
-import subprocess
-import sys
 
 import numpy as np
+from _cli import run_cli
 
 from jaxterra import cases
 
 
 def demo(*args, cwd):
-    env = dict(os.environ, MPLBACKEND="Agg", JAX_PLATFORMS="cpu")
-    return subprocess.run([sys.executable, "-m", "jaxterra", "demo", *args], capture_output=True,
-                          text=True, env=env, cwd=cwd, timeout=900)
+    return run_cli("demo", *args, cwd=cwd)
 
 
 def test_demo_writes_figures_and_summary(tmp_path):

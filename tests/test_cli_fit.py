@@ -1,18 +1,17 @@
-"""The ``jaxterra fit`` subcommand, run as a subprocess."""
+"""The ``jaxterra fit`` subcommand, run in process (:mod:`_cli`)."""
 
 import json
-import subprocess
-import sys
 
 import numpy as np
 import pytest
 
 jax = pytest.importorskip("jax")
 
+from _cli import run_cli  # noqa: E402
+
 
 def _run(*args, cwd=None):
-    return subprocess.run([sys.executable, "-m", "jaxterra", "fit", *args], capture_output=True,
-                          text=True, cwd=cwd, timeout=300)
+    return run_cli("fit", *args, cwd=cwd)
 
 
 @pytest.fixture(scope="module")
@@ -52,12 +51,11 @@ def test_fit_with_its_defaults_reads_back_a_curve_table(tmp_path):
     # fit FILE --wheel R B`, nothing else, must find them again from that table as written
     # (headers with units, a status column, the load as vertical_force)
     truth = {"c": 8000.0, "phi_deg": 30.0, "K": 0.02}
-    curve = subprocess.run(
-        [sys.executable, "-m", "jaxterra", "curve", "--soil", "yolo_loam_dry_tilled",
-         "--c", "8000", "--phi-deg", "30", "--K", "0.02", "--radius", "0.3", "--width", "0.15",
-         "--load", "1500", "--slip-min", "0.05", "--slip-max", "0.6", "--slip-steps", "6",
-         "--quiet", "--out", "curve.csv"], cwd=tmp_path, capture_output=True, text=True,
-        timeout=300)
+    curve = run_cli(
+        "curve", "--soil", "yolo_loam_dry_tilled",
+        "--c", "8000", "--phi-deg", "30", "--K", "0.02", "--radius", "0.3", "--width", "0.15",
+        "--load", "1500", "--slip-min", "0.05", "--slip-max", "0.6", "--slip-steps", "6",
+        "--quiet", "--out", "curve.csv", cwd=tmp_path)
     assert curve.returncode == 0, curve.stderr
     r = _run("curve.csv", "--wheel", "0.3", "0.15", "--json-out", "fit.json", cwd=tmp_path)
     assert r.returncode == 0, r.stderr

@@ -1,6 +1,7 @@
-"""Each subcommand's ``--help`` example runs as printed (a fresh folder, a real shell); what the
-examples write carries a unit in every CSV column and JSON number, and no efficiency outside
-[0, 1]."""
+"""Each subcommand's ``--help`` example runs as printed (a fresh folder; every line in process
+through :mod:`_cli`, and one subcommand's example in a real shell with ``python -m jaxterra``);
+what the examples write carries a unit in every CSV column and JSON number, and no efficiency
+outside [0, 1]."""
 
 from __future__ import annotations
 
@@ -8,10 +9,12 @@ import csv
 import json
 import os
 import re
+import shlex
 import subprocess
 import sys
 
 import pytest
+from _cli import run_cli
 
 from jaxterra.cli import build_parser
 
@@ -41,13 +44,15 @@ def examples(command: str) -> list[str]:
 @pytest.fixture(scope="module")
 def ran(tmp_path_factory):
     d = tmp_path_factory.mktemp("examples")
-    env = dict(os.environ, MPLBACKEND="Agg", JAX_PLATFORMS="cpu")
     results = {}
     for cmd in COMMANDS:
-        script = "\n".join(ln.replace("jaxterra ", f"{sys.executable} -m jaxterra ", 1)
-                           for ln in examples(cmd))
-        results[cmd] = subprocess.run(["bash", "-e", "-c", script], cwd=d, env=env,
-                                      capture_output=True, text=True, timeout=600)
+        out = err = ""
+        for line in examples(cmd):  # like bash -e: the first failing line stops the example
+            res = run_cli(*shlex.split(line)[1:], cwd=d)
+            out, err = out + res.stdout, err + res.stderr
+            if res.returncode:
+                break
+        results[cmd] = subprocess.CompletedProcess(cmd, res.returncode, out, err)
     return d, results
 
 
@@ -57,6 +62,17 @@ def test_help_example_runs_as_printed(ran, command):
     res = ran[1][command]
     assert res.returncode == 0, res.stderr[-2000:]
     assert "Traceback" not in res.stderr
+
+
+def test_an_example_runs_in_a_real_shell(tmp_path):
+    # the process itself: ``python -m jaxterra`` as the shell runs the printed lines
+    env = dict(os.environ, MPLBACKEND="Agg", JAX_PLATFORMS="cpu")
+    script = "\n".join(ln.replace("jaxterra ", f"{sys.executable} -m jaxterra ", 1)
+                       for ln in examples("soils"))
+    res = subprocess.run(["bash", "-e", "-c", script], cwd=tmp_path, env=env,
+                         capture_output=True, text=True, timeout=600)
+    assert res.returncode == 0, res.stderr[-2000:]
+    assert "Traceback" not in res.stderr and "lete_sand" in res.stdout
 
 
 def _headers_have_units(path):

@@ -1,17 +1,14 @@
-"""``jaxterra simulate`` through a subprocess, including bad input."""
+"""``jaxterra simulate`` run in process (:mod:`_cli`), including bad input."""
 
 from __future__ import annotations
 
 import csv
-import os
-import subprocess
-import sys
+
+from _cli import run_cli
 
 
 def _run(*args, tmp_path):
-    env = {**os.environ, "MPLBACKEND": "Agg"}
-    return subprocess.run([sys.executable, "-m", "jaxterra", "simulate", *args],
-                          capture_output=True, text=True, env=env, cwd=tmp_path, timeout=300)
+    return run_cli("simulate", *args, cwd=tmp_path)
 
 
 def test_simulate_writes_csv_and_plot(tmp_path):

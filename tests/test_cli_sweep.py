@@ -1,13 +1,11 @@
-"""``jaxterra sweep CONFIG`` through a real subprocess: a tiny sweep, resumption, bad configs."""
+"""``jaxterra sweep CONFIG`` run in process (:mod:`_cli`): a tiny sweep, resumption, bad configs."""
 
 import json
-import os
 import re
-import subprocess
-import sys
 
 import numpy as np
 import pytest
+from _cli import run_cli
 
 import jaxterra.sweep as sw
 
@@ -23,9 +21,7 @@ TINY = {
 
 
 def cli(*args, cwd=None):
-    env = dict(os.environ, JAX_PLATFORMS="cpu", MPLBACKEND="Agg")
-    return subprocess.run([sys.executable, "-m", "jaxterra", "sweep", *args], cwd=cwd,
-                          capture_output=True, text=True, env=env, timeout=300)
+    return run_cli("sweep", *args, cwd=cwd)
 
 
 def test_cli_runs_resumes_and_summarises(tmp_path):
@@ -74,7 +70,7 @@ def test_bad_config_refused_before_any_work(tmp_path, change, message):
 
 
 def test_bad_configs_in_process_name_the_field():
-    # the same checks without a subprocess, for the remaining refusals
+    # the same checks through the config reader, for the remaining refusals
     base = json.loads(json.dumps(TINY))
     for change, message in [
         ({"unknown_key": 1}, "unknown config key"),

@@ -4,6 +4,10 @@ A "figure cell" is a code cell that calls a figure helper of :mod:`jaxterra.plot
 ``Figure``: after execution it must carry an ``image/png`` output, and no cell may show a bare
 ``<Figure size ...>`` text instead of the picture. The committed notebooks (the rendered
 gallery of the documentation) are checked the same way without running them.
+
+The run sets ``JAXTERRA_NOTEBOOK_TEST=1``: a notebook whose full size is slow to run (the
+Monte-Carlo sweep) reads it as its ``QUICK`` flag and runs smaller (fewer samples), every cell
+and figure still executed; the committed outputs are those of the full size.
 """
 
 from __future__ import annotations

@@ -13,7 +13,7 @@ import numpy as np
 from ._data import MeasuredTest, stack_tests
 from ._transforms import typical_scale
 from .plausibility import SOIL_TYPES
-from .problem import SOIL_PARAMETERS, _setup, _start_points, get_leaf, inside_bounds
+from .problem import SOIL_PARAMETERS, _setup, _start_points, _start_values, inside_bounds
 from .result import FitResult
 from .solvers import _run
 
@@ -110,9 +110,7 @@ def _check_soil_type(soil_type):
 
 def _moved_notes(problem, base) -> tuple:
     """Notes on free parameters whose start sat on a one-sided bound (moved inside it)."""
-    x = jnp.stack([jnp.asarray(get_leaf(base, n), jnp.result_type(float))
-                   for n in problem.names], -1)
-    _, moved = inside_bounds(problem, x)
+    _, moved = inside_bounds(problem, _start_values(problem, base))
     notes = []
     for nm in moved:
         b = problem.bounds[problem.names.index(nm)]

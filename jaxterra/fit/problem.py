@@ -191,9 +191,33 @@ def _group(tests, axis):
         t = t.unlabelled()
         key = (jax.tree_util.tree_structure(t), np.shape(t.slip)[axis])
         groups.setdefault(key, []).append(t)
-    return tuple(jax.tree_util.tree_map(lambda *xs: jnp.stack([jnp.asarray(x) for x in xs],
-                                                              axis), *g)
+    return tuple(jax.tree_util.tree_map(lambda *xs: _stack(xs, axis), *g)
                  for g in groups.values())
+
+
+def _concrete(xs) -> bool:
+    return not any(isinstance(x, jax.core.Tracer) for x in xs)
+
+
+def _stack(xs, axis):
+    """Stacked in NumPy where every piece is concrete (the usual case: measured data), so
+    that setting a fit up compiles nothing; a traced piece is stacked by JAX."""
+    if _concrete(xs):
+        return _as_float(np.stack([_as_float(x) for x in xs], axis))
+    return jnp.stack([jnp.asarray(x) for x in xs], axis)
+
+
+def _as_float(x):
+    """A concrete leaf as a NumPy array, of the default float dtype where it is a Python number
+    or floating: starts and tests that differ only in how their numbers were written (1500,
+    1500.0, np.float64(1500.0), jnp.asarray(1500.0)) share one compiled fit. Integer and
+    boolean arrays and traced leaves are kept."""
+    if isinstance(x, jax.core.Tracer) or isinstance(x, bool):
+        return x
+    a = np.asarray(x)
+    if a.dtype.kind == "f" or isinstance(x, (int, float)):
+        return a.astype(jnp.result_type(float))
+    return a
 
 
 def _call_model(model, obj, test, quantities=()):
@@ -360,6 +384,7 @@ def _setup(tests, free, start, model, bounds, weights, quantities, batched=False
     base = _as_obj(start)
     for name in free:
         _check_leaf(base, name)
+    base = jax.tree_util.tree_map(_as_float, base)
     bnds = tuple(bound_for(n, bounds) for n in free)
     quantities = _quantities(tests, quantities)
     w = _weights(weights, quantities)
@@ -378,14 +403,12 @@ def _start_points(problem, base, starts, n_starts, key, spread):
     then random draws around the start (normal in u with std ``spread``). A start on a
     one-sided bound (c = 0 for c > 0) is moved to one typical scale inside it, where the
     log map can move it (:func:`inside_bounds`)."""
-    def u_of(obj):
-        x = jnp.stack([jnp.asarray(get_leaf(obj, n), jnp.result_type(float))
-                       for n in problem.names], -1)
-        return problem.to_u(inside_bounds(problem, x)[0])
+    def u_of(obj):  # the map in JAX: NumPy's log may differ from XLA's in the last bit
+        return problem.to_u(jnp.asarray(inside_bounds(problem, _start_values(problem, obj))[0]))
     us = [u_of(base)]
     for s in starts or ():
         us.append(jnp.broadcast_to(u_of(_as_obj(s)), us[0].shape))
-    u0 = jnp.stack(us, -2)  # (..., n_given, p)
+    u0 = _stack(us, -2)  # (..., n_given, p)
     if n_starts > len(us):
         key = jax.random.PRNGKey(0) if key is None else key
         extra = n_starts - len(us)
@@ -394,11 +417,21 @@ def _start_points(problem, base, starts, n_starts, key, spread):
     return u0
 
 
+def _start_values(problem, obj):
+    """The free parameters' values in ``obj`` (..., p): NumPy where they are concrete."""
+    leaves = [get_leaf(obj, n) for n in problem.names]
+    dtype = jnp.result_type(float)
+    if _concrete(leaves):
+        return np.stack([np.asarray(v, dtype) for v in leaves], -1)
+    return jnp.stack([jnp.asarray(v, dtype) for v in leaves], -1)
+
+
 def inside_bounds(problem, x):
     """``(x', moved)``: starting values with each one on (or beyond) a one-sided bound moved one
     typical scale inside it (:func:`jaxterra.fit._transforms.typical_scale`); ``moved`` names
     the parameters moved (concrete starts only). The log map x = lo + exp(u) cannot leave a
     start at lo: it would sit at exp(-200) with a zero gradient."""
+    xp = np if isinstance(x, np.ndarray) else jnp
     cols, moved = [], []
     for k, (name, b) in enumerate(zip(problem.names, problem.bounds)):
         xk = x[..., k]
@@ -412,6 +445,6 @@ def inside_bounds(problem, x):
                     moved.append(name)
             except jax.errors.ConcretizationTypeError:  # pragma: no cover - traced start
                 pass
-            xk = jnp.where(on, edge + sign * scale, xk)
+            xk = xp.where(on, edge + sign * scale, xk)
         cols.append(xk)
-    return jnp.stack(cols, -1), tuple(moved)
+    return xp.stack(cols, -1), tuple(moved)

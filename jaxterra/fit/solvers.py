@@ -170,7 +170,8 @@ def _compiled(problem, method, lr, batched):
         else:
             u = state.best_u
             r, J, nf = _value_and_jac(problem, u, tests, base)
-        return _finalize(problem, u, r, J, nf, u_start, tests, base)
+        fields = _finalize(problem, u, r, J, nf, u_start, tests, base)
+        return dict(fields, start_values=problem.to_x(u_start))
 
     init_v = jax.vmap(init, in_axes=(0, None, None))
     run_v = jax.vmap(run, in_axes=(0, None, None, None))
@@ -230,21 +231,21 @@ def _run(problem, method, lr, batched, u0, tests, base, max_iter, chunk, progres
     jax.block_until_ready(state)
     state, interrupted = _iterate(run, state, method, tests, base, max_iter, chunk, progress,
                                   callback)
-    c_all = _cost_of(state, method)
-    c_np = np.where(np.isfinite(np.asarray(c_all)), np.asarray(c_all), np.inf)
+    state, u0 = jax.device_get((state, u0))  # small: the best start is picked on the host
+    c_all = np.asarray(_cost_of(state, method))
+    c_np = np.where(np.isfinite(c_all), c_all, np.inf)
     best = np.argmin(c_np, axis=-1)  # over starts
-    take = lambda a: jnp.take_along_axis(  # noqa: E731
-        a, jnp.asarray(best).reshape(best.shape + (1,) * (a.ndim - best.ndim)), axis=best.ndim
-    ).squeeze(best.ndim)
+    take = lambda a: np.take_along_axis(  # noqa: E731
+        np.asarray(a), best.reshape(best.shape + (1,) * (np.ndim(a) - best.ndim)),
+        axis=best.ndim).squeeze(best.ndim)
     u_start = take(u0)
-    done = np.asarray(take(state.done))
-    iters = np.asarray(take(state.it))
+    done = take(state.done)
+    iters = take(state.it)
     finite = np.isfinite(np.take_along_axis(c_np, best[..., None], -1)[..., 0])
     status = _fit_status(done, finite, interrupted)
     best_state = jax.tree_util.tree_map(take, state)
     fields = fin(best_state, u_start, tests, base)
     return FitResult(**fields, status=jnp.asarray(status, jnp.int32),
                      iterations=jnp.asarray(iters), best_start=jnp.asarray(best),
-                     start_values=problem.to_x(u_start),
                      names=problem.names, quantities=problem.quantities, bounds=problem.bounds,
                      model=problem.model, intervals=problem.intervals, priors=problem.priors)

@@ -6,6 +6,7 @@ pathwise sensitivities are in :mod:`jaxterra.sweep.pathwise` (re-exported here).
 
 from __future__ import annotations
 
+import concurrent.futures
 import dataclasses
 import math
 import os
@@ -295,31 +296,47 @@ def _resume(out_dir: str, manifest: dict, overwrite: bool, pidx: int, pcount: in
 
 
 def _run_chunks(plan: _Plan, todo: list[int], out_dir, prog, on_chunk) -> dict:
-    """Run the chunks ``todo``, each stored (or kept in memory) while the next one runs."""
+    """Run the chunks ``todo``: chunk c computes while chunk c-1 is copied to the host and
+    written by a writer thread (or kept in memory). A chunk is reported (progress,
+    ``on_chunk``) once its file is complete; on any exit, an interruption included, the write
+    in flight is finished before this returns, so a computed chunk handed to the writer is
+    never lost."""
     spec = plan.spec
     memory: dict[int, dict[str, np.ndarray]] = {}
+    stored: list = []  # [(chunk, n, write future or None)], at most one not yet reported
 
-    def finish(c, fut):
-        cols = plan.columns(c, fut)
-        n = len(cols["index"])
-        if out_dir is not None:
-            store.write_chunk(out_dir, c, cols, plan.manifest)
-        else:
-            memory[c] = cols
+    def report():
+        c, n, write = stored.pop()
+        if write is not None:
+            write.result()  # re-raises a failed write
         prog.update(n, final=(c == todo[-1]))
         if on_chunk is not None:
             on_chunk({"chunk": c, "start": c * spec.chunk_size,
                       "stop": c * spec.chunk_size + n, "done": prog.done_samples,
                       "total": spec.n_samples})
 
-    pending = None
-    for c in todo:  # a loop over chunks; each chunk is one compiled vmap call
-        fut = plan.dispatch(c)  # asynchronous: the next chunk runs while the last one is stored
+    with concurrent.futures.ThreadPoolExecutor(1, "jaxterra-sweep-writer") as writer:
+        def finish(c, fut):
+            cols = plan.columns(c, fut)
+            if stored:
+                report()
+            write = None
+            if out_dir is not None:
+                write = writer.submit(store.write_chunk, out_dir, c, cols, plan.manifest)
+            else:
+                memory[c] = cols
+            stored.append((c, len(cols["index"]), write))
+
+        pending = None
+        for c in todo:  # a loop over chunks; each chunk is one compiled vmap call
+            fut = plan.dispatch(c)  # asynchronous where the device allows
+            if pending is not None:
+                finish(*pending)
+            pending = (c, fut)
         if pending is not None:
             finish(*pending)
-        pending = (c, fut)
-    if pending is not None:
-        finish(*pending)
+        if stored:
+            report()
     return memory
 
 
