@@ -238,19 +238,11 @@ def _equilibrium_jvp(static, rule, steps, method, primals, tangents):
     d_soil, d_gear, d_load, d_slip, d_prev, d_dynamic = tangents
     z, width = _iterate(soil, gear, load, slip, prev, _combine(dynamic, static), rule, steps,
                         method)
-    forces_of = _forces_fn(static, rule, prev)
-    if prev is None:
-        def along_p(s, g, sl, d):
-            return forces_of(z, s, g, sl, d)
-        p_args, p_dots = (soil, gear, slip, dynamic), (d_soil, d_gear, d_slip, d_dynamic)
-    else:
-        def along_p(s, g, sl, d, pv):
-            return _forces_fn(static, rule, pv)(z, s, g, sl, d)
-        p_args = (soil, gear, slip, dynamic, prev)
-        p_dots = (d_soil, d_gear, d_slip, d_dynamic, d_prev)
-    forces, f_z = jax.jvp(lambda z_: forces_of(z_, soil, gear, slip, dynamic), (z,),
-                          (jnp.ones_like(z),))
-    _, f_p = jax.jvp(along_p, p_args, p_dots)
+    forces, f_z = jax.jvp(lambda z_: _forces_fn(static, rule, prev)(z_, soil, gear, slip,
+                                                                     dynamic),
+                          (z,), (jnp.ones_like(z),))
+    _, f_p = jax.jvp(lambda s, g, sl, d, pv: _forces_fn(static, rule, pv)(z, s, g, sl, d),
+                     (soil, gear, slip, dynamic, prev), (d_soil, d_gear, d_slip, d_dynamic, d_prev))
     w_z = f_z.vertical_force
     ok = w_z > 0
     z_dot = jnp.where(ok, -(f_p.vertical_force - d_load) / jnp.where(ok, w_z, 1.0), 0.0)

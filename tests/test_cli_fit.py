@@ -89,8 +89,19 @@ def test_fit_bounds_priors_and_soil_type_in_process(measured, tmp_path, capsys):
     phi = json.loads(out.read_text())["parameters"]["phi"]
     assert phi["at_bound"] and phi["value"] is None  # the truth lies beyond the bound: said so
     assert "at a bound" in capsys.readouterr().out
-    assert main(base + ["--prior", "phi=0.45,0.01"]) in (0, 1)
+    # a prior weighs against the data's noise: on readings with a 2 % scatter it pulls the
+    # estimate from the data's value toward its mean
+    lines = path.read_text().splitlines()
+    noisy = tmp_path / "noisy.csv"
+    rows = [ln.split(",") for ln in lines[2:]]
+    noisy.write_text("\n".join(lines[:2] + [
+        f"{r[0]},{float(r[1]) * (1 + 0.02 * (-1) ** k)!r},{r[2]}" for k, r in enumerate(rows)])
+        + "\n")
+    noisy_base = [str(noisy) if a == str(path) else a for a in base]
+    assert main(noisy_base) in (0, 1)
+    free_phi = json.loads(out.read_text())["parameters"]["phi"]["value"]
+    assert main(noisy_base + ["--prior", "phi=0.45,0.01"]) in (0, 1)
     phi = json.loads(out.read_text())["parameters"]["phi"]["value"]
-    assert 0.45 < phi < 0.55  # pulled from the data's 0.55 toward the prior's 0.45
+    assert 0.45 < phi < free_phi - 4e-4, (phi, free_phi)  # pulled toward the prior's 0.45
     assert main(base + ["--bound", "c=0,1"]) == 2  # c is not fitted
     assert "--bound c: not a fitted parameter" in capsys.readouterr().err

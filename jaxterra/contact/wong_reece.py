@@ -236,13 +236,6 @@ def _piece(p: _Patch, a, b, rear):
     return a, b, a_eq, b_eq
 
 
-def _sorted_front_breaks(p: _Patch):
-    fronts = list(p.front_breaks)
-    if len(fronts) == 2:
-        fronts = [jnp.minimum(fronts[0], fronts[1]), jnp.maximum(fronts[0], fronts[1])]
-    return fronts
-
-
 def _pieces(p: _Patch, split_reversal: bool = True):
     """The patch's pieces (a, b, a_eq, b_eq) (see :func:`_piece`), a static list.
 
@@ -251,7 +244,9 @@ def _pieces(p: _Patch, split_reversal: bool = True):
     zone and a rut's reloading break add pieces (sorted per point). Without ``split_reversal``
     the two pieces [theta2, theta_m], [theta_m, theta1] (plus the extra breaks).
     """
-    fronts = _sorted_front_breaks(p)
+    fronts = list(p.front_breaks)
+    if len(fronts) == 2:  # a tire's flat zone and a rut's reloading break, in order
+        fronts = [jnp.minimum(fronts[0], fronts[1]), jnp.maximum(fronts[0], fronts[1])]
     if not split_reversal:
         rear = [p.theta2, *[front_to_rear(f, p.theta1, p.theta_m, p.theta2)
                             for f in reversed(fronts)], p.theta_m]
@@ -285,25 +280,26 @@ def node_sums(p: _Patch, rule: Rule, split_reversal: bool, integrand):
     under reverse-mode differentiation (recomputing a node is cheaper than storing it).
     """
     pieces = _pieces(p, split_reversal)
-    shape = jnp.broadcast_shapes(*[jnp.shape(v) for pc in pieces for v in pc if v is not None])
     dtype = jnp.result_type(*[v for pc in pieces for v in pc if v is not None])
 
-    def stack(values):
-        return jnp.stack([jnp.broadcast_to(jnp.asarray(v, dtype), shape) for v in values])
-    a = stack([pc[0] for pc in pieces])
-    h = stack([pc[1] - pc[0] for pc in pieces])
-    a_eq = stack([pc[0] if pc[2] is None else pc[2] for pc in pieces])
-    h_eq = stack([pc[1] - pc[0] if pc[2] is None else pc[3] - pc[2] for pc in pieces])
+    def piece_value(values, i):  # values[i] as selects (stacked arrays gather under vmap)
+        out = jnp.asarray(values[-1], dtype)
+        for k in range(len(values) - 2, -1, -1):
+            out = jnp.where(i == k, jnp.asarray(values[k], dtype), out)
+        return out
+    a, h = [pc[0] for pc in pieces], [pc[1] - pc[0] for pc in pieces]
+    a_eq = [pc[0] if pc[2] is None else pc[2] for pc in pieces]
+    h_eq = [hk if pc[2] is None else pc[3] - pc[2] for pc, hk in zip(pieces, h)]
     m = rule.size
     nodes = jnp.asarray(np.tile(np.asarray(rule.nodes), len(pieces)), dtype)
     weights = jnp.asarray(np.tile(np.asarray(rule.weights), len(pieces)), dtype)
 
     def body(k, acc):
         i = k // m
-        t, hk = nodes[k], h[i]
-        x = a[i] + hk * t
+        t, hk = nodes[k], piece_value(h, i)
+        x = piece_value(a, i) + hk * t
         vx, mx = vers_xms(x)
-        v_eq = vers_xms(a_eq[i] + h_eq[i] * t)[0]
+        v_eq = vers_xms(piece_value(a_eq, i) + piece_value(h_eq, i) * t)[0]
         terms = integrand(p, x, hk * weights[k], v_eq, vx, mx)
         return terms if acc is None else tuple(s + v for s, v in zip(acc, terms))
 

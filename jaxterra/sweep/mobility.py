@@ -314,15 +314,18 @@ class Mobility:
         slips = (self.slips if need_slips else ()) + (self.peak_slips if need_peak else ())
         opts = dict(self.steady_state_options)
         slip_arr = jnp.asarray(slips, dtype=dtype)
-        op = jax.vmap(lambda s: steady_state(soil, gear, normal_load, s, **opts))(slip_arr)
+        # one slip after the other (lax.map): vmapped over samples, every array of the solve
+        # is then samples-long; a slip axis inside a sample would be the minor axis (3 wide
+        # on CPU, measured 5 times slower)
+        op = jax.lax.map(lambda s: steady_state(soil, gear, normal_load, s, **opts), slip_arr)
         dpw = op.drawbar_pull / weight
         ns = len(self.slips) if need_slips else 0
         out: dict[str, Any] = {}
         per_slip = {"drawbar_pull_coefficient": dpw, "sinkage": op.sinkage,
                     "tractive_efficiency": op.tractive_efficiency, "torque": op.torque}
         if "side_slope_capacity" in self.metrics:
-            per_slip["side_slope_capacity"] = jax.vmap(lambda s: side_slope_capacity(
-                soil, gear, weight, s, max_slip_angle=self.max_slip_angle, **opts))(slip_arr[:ns])
+            per_slip["side_slope_capacity"] = jax.lax.map(lambda s: side_slope_capacity(
+                soil, gear, weight, s, max_slip_angle=self.max_slip_angle, **opts), slip_arr[:ns])
         for m in self.metrics:
             if METRICS[m][2]:
                 out[m] = per_slip[m][:ns]
