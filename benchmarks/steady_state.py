@@ -95,6 +95,17 @@ def make_sharded(rule, steps, chunk):
 PIECES = 3
 
 
+def best_cpu_s(fn, *args, repeat=3):
+    """Least CPU time of ``repeat`` calls of ``fn(*args)`` after a warm-up call [s]."""
+    jax.block_until_ready(fn(*args))
+    best = np.inf
+    for _ in range(repeat):
+        c0 = time.process_time()
+        jax.block_until_ready(fn(*args))
+        best = min(best, time.process_time() - c0)
+    return best
+
+
 def ceiling(m=10_000_000, repeat=3):
     """Node evaluations per CPU-second of the node's own arithmetic, fused over ``m`` float32
     elements: 1 - cos and x - sin (the float32 series), Bekker's power (exp, log) and the
@@ -110,13 +121,7 @@ def ceiling(m=10_000_000, repeat=3):
         tau = (800.0 + 0.6 * sigma) * -jnp.expm1(-j / 0.02)
         return 1e-3 * (sigma * (1.0 - vx) + tau * (x - mx))  # elementwise: one fused loop
 
-    jax.block_until_ready(nodes(x))
-    best = np.inf
-    for _ in range(repeat):
-        c0 = time.process_time()
-        jax.block_until_ready(nodes(x))
-        best = min(best, time.process_time() - c0)
-    return m / best
+    return m / best_cpu_s(nodes, x, repeat=repeat)
 
 
 def gradient_cost(rule, steps, p, load, slip, repeat=3):
@@ -129,16 +134,7 @@ def gradient_cost(rule, steps, p, load, slip, repeat=3):
         return jnp.sum(steady_state(soil, wheel, load, slip, rule=rule,
                                     newton_steps=steps).drawbar_pull)
     fwd, grad = jax.jit(total_dp), jax.jit(jax.grad(total_dp))
-    cost = {}
-    for name, fn in (("forward", fwd), ("gradient", grad)):
-        jax.block_until_ready(fn(p))
-        best = np.inf
-        for _ in range(repeat):
-            c0 = time.process_time()
-            jax.block_until_ready(fn(p))
-            best = min(best, time.process_time() - c0)
-        cost[name] = best
-    return cost["gradient"] / cost["forward"]
+    return best_cpu_s(grad, p, repeat=repeat) / best_cpu_s(fwd, p, repeat=repeat)
 
 
 def baseline_points_per_cpu_s(src, n, repeat=3):

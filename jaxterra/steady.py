@@ -238,6 +238,8 @@ def _equilibrium_jvp(static, rule, steps, method, primals, tangents):
     d_soil, d_gear, d_load, d_slip, d_prev, d_dynamic = tangents
     z, width = _iterate(soil, gear, load, slip, prev, _combine(dynamic, static), rule, steps,
                         method)
+    # two forward passes (each recomputes the primal): one jax.linearize shared by both
+    # measured slower (2.6-2.7 vs 2.4-2.5 forward solves per gradient)
     forces, f_z = jax.jvp(lambda z_: _forces_fn(static, rule, prev)(z_, soil, gear, slip,
                                                                      dynamic),
                           (z,), (jnp.ones_like(z),))
