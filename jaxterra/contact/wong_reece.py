@@ -142,12 +142,16 @@ def _make_patch(dist, soil, gear, sinkage, slip, previous_sinkage=None):
     if z_prev is not None:
         breaks.append(_tire.flat_zone_front_angle(r, theta1, theta_m,
                                                   jnp.maximum(z_prev - floor, 0.0)))
-    fields = (r, b, theta1, theta_m, theta2, jnp.asarray(slip), soil, floor, cap, z_prev, p_prev,
-              k_unload, tuple(breaks), *vers_xms(theta1), flat_front, flat_back)
+    head = (r, b, theta1, theta_m, theta2, jnp.asarray(slip))
+    tail = (floor, cap, z_prev, p_prev, k_unload, tuple(breaks), *vers_xms(theta1), flat_front,
+            flat_back)
     # Per-point values are computed once: without the barrier XLA fuses them into the per-node
-    # loops and recomputes arcsin, sin, cos and tan at every node (several times slower).
-    fields = jax.lax.optimization_barrier(fields)
-    return _Patch(*fields)
+    # loops and recomputes arcsin, sin, cos and tan at every node (several times slower). The
+    # soil's own leaves stay outside it: what depends on them alone (tan phi, 1/K) is then
+    # loop-invariant, and XLA computes it once per solve instead of at every step of the sinkage
+    # solve (two of the step's 32 kernels).
+    head, tail = jax.lax.optimization_barrier((head, tail))
+    return _Patch(*head, soil, *tail)
 
 
 def _sigma_front(p: _Patch, vers_theta):
