@@ -32,6 +32,7 @@ from __future__ import annotations
 import dataclasses
 from fractions import Fraction
 
+import jax
 import jax.numpy as jnp
 import numpy as np
 
@@ -47,6 +48,7 @@ __all__ = [
     "graded",
     "integrate",
     "map_nodes",
+    "sum_over_nodes",
     "DEFAULT_PATCH_RULE",
 ]
 
@@ -126,6 +128,21 @@ def map_nodes(a, h, t, w):
     """Nodes t of a rule on [0, 1] (weights w) mapped onto [a, a + h]: (a + h t, h w), the one
     mapping :meth:`Rule.points` and the contact patches' node loops use (arrays broadcast)."""
     return a + h * t, h * w
+
+
+def sum_over_nodes(body, size: int):
+    """The sums ``body`` accumulates over the nodes k = 0 .. size - 1 of a rule.
+
+    ``body(k, acc)`` returns the tuple ``acc`` plus node k's terms (``acc`` None: the terms
+    alone). Every node runs inside one ``lax.fori_loop`` from zero accumulators, their shapes from
+    :func:`jax.eval_shape`: a first node peeled off the loop to set them compiles to kernels of
+    its own outside it, costlier than the loop's, most of all under differentiation (the soil
+    gradient of the default steady state costs 1.9 forward passes this way, 2.1-2.2 with the
+    first node peeled). The body is rematerialised under reverse-mode differentiation (recomputing
+    a node is cheaper than storing it).
+    """
+    zeros = tuple(jnp.zeros(a.shape, a.dtype) for a in jax.eval_shape(body, 0, None))
+    return jax.lax.fori_loop(0, size, jax.checkpoint(body), zeros)
 
 
 def newton_cotes(points: int) -> Rule:

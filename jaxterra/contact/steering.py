@@ -105,7 +105,7 @@ from .._checks import Range, check_fields, check_range, in_domain, is_concrete
 from .._pytree import pytree_dataclass
 from ..forces import WheelForces
 from ..laws.shear import mobilised
-from ..quadrature import DEFAULT_PATCH_RULE, Rule, gauss_legendre, graded, map_nodes
+from ..quadrature import DEFAULT_PATCH_RULE, Rule, gauss_legendre, graded, map_nodes, sum_over_nodes
 from . import wong_reece as _wr
 from .base import ContactModel
 from .geometry import vers_xms
@@ -295,8 +295,7 @@ def _flank_sums(model: Steering, soil, p, tan_beta):
             acc = (f, f * sx) if acc is None else (acc[0] + f, acc[1] + f * sx)
         return acc
 
-    first = body(0, None)
-    fy, my = jax.lax.fori_loop(1, _FLANK_RULE.size, jax.checkpoint(body), first)
+    fy, my = sum_over_nodes(body, _FLANK_RULE.size)
     return model.bulldozing_factor * fy, model.bulldozing_factor * my
 
 

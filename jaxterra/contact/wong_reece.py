@@ -59,7 +59,7 @@ from .._pytree import pytree_dataclass
 from ..forces import WheelForces
 from ..gear import FlexibleTire
 from ..laws.pressure_sinkage import unloading
-from ..quadrature import DEFAULT_PATCH_RULE, Rule, map_nodes
+from ..quadrature import DEFAULT_PATCH_RULE, Rule, map_nodes, sum_over_nodes
 from . import flat_zone as _tire
 from .base import ContactModel
 from .geometry import entry_angle, front_to_rear, rear_to_front, vers_xms
@@ -280,9 +280,8 @@ def node_sums(p: _Patch, rule: Rule, split_reversal: bool, integrand):
     vers_eq the versine of its equivalent front angle, vx, mx = 1 - cos x, x - sin x. One loop
     over the rule's nodes whose body holds that node of every piece for every point: every
     quantity has the points' own shape (no node axis), the per-point values are read once per
-    node for all pieces, and a piece ahead of theta_m uses its own versine. The body is
-    rematerialised under reverse-mode differentiation (recomputing a node is cheaper than
-    storing it).
+    node for all pieces, and a piece ahead of theta_m uses its own versine
+    (:func:`jaxterra.quadrature.sum_over_nodes` runs the loop).
     """
     pieces = _pieces(p, split_reversal)
     dtype = jnp.result_type(*[v for pc in pieces for v in pc if v is not None])
@@ -302,8 +301,7 @@ def node_sums(p: _Patch, rule: Rule, split_reversal: bool, integrand):
             acc = terms if acc is None else tuple(s + v for s, v in zip(acc, terms))
         return acc
 
-    total = body(0, None)  # the first node sets the accumulators' shapes and dtypes
-    return jax.lax.fori_loop(1, rule.size, jax.checkpoint(body), total)
+    return sum_over_nodes(body, rule.size)
 
 
 def tread_sine(p: _Patch, x, sx):
