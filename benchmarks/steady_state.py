@@ -124,9 +124,10 @@ def ceiling(m=10_000_000, repeat=3):
     return m / best_cpu_s(nodes, x, repeat=repeat)
 
 
-def gradient_cost(rule, steps, p, load, slip, repeat=3):
+def gradient_cost(rule, steps, p, load, slip, repeat=7):
     """CPU time of the gradient of sum(DP) with respect to the six soil parameters of every
-    point, over that of the forward solve (both jitted, after a warm-up)."""
+    point, over that of the forward solve (both jitted, after a warm-up): least of ``repeat``
+    calls each, the two calls interleaved so that a change in the machine's load meets both."""
     wheel = RigidWheel(RADIUS, WIDTH)
 
     def total_dp(q):
@@ -134,7 +135,15 @@ def gradient_cost(rule, steps, p, load, slip, repeat=3):
         return jnp.sum(steady_state(soil, wheel, load, slip, rule=rule,
                                     newton_steps=steps).drawbar_pull)
     fwd, grad = jax.jit(total_dp), jax.jit(jax.grad(total_dp))
-    return best_cpu_s(grad, p, repeat=repeat) / best_cpu_s(fwd, p, repeat=repeat)
+    best = {fwd: np.inf, grad: np.inf}
+    for fn in best:
+        jax.block_until_ready(fn(p))
+    for _ in range(repeat):
+        for fn in best:
+            c0 = time.process_time()
+            jax.block_until_ready(fn(p))
+            best[fn] = min(best[fn], time.process_time() - c0)
+    return best[grad] / best[fwd]
 
 
 def baseline_points_per_cpu_s(src, n, repeat=3):
