@@ -141,8 +141,16 @@ def sum_over_nodes(body, size: int):
     first node peeled). The body is rematerialised under reverse-mode differentiation (recomputing
     a node is cheaper than storing it).
     """
-    zeros = tuple(jnp.zeros(a.shape, a.dtype) for a in jax.eval_shape(body, 0, None))
+    zeros = tuple(_zeros(a) for a in jax.eval_shape(body, 0, None))
     return jax.lax.fori_loop(0, size, jax.checkpoint(body), zeros)
+
+
+def _zeros(struct):
+    """Zeros of a :class:`jax.ShapeDtypeStruct`, varying over the manual mesh axes it varies
+    over inside ``shard_map`` (a loop's carry must keep its type)."""
+    z = jnp.zeros(struct.shape, struct.dtype)
+    varying = getattr(getattr(struct, "manual_axis_type", None), "varying", None)
+    return jax.lax.pcast(z, tuple(sorted(varying)), to="varying") if varying else z
 
 
 def newton_cotes(points: int) -> Rule:

@@ -317,3 +317,27 @@ def test_seed_table1_slip_dependence_matches_r_over_K_of_5(record):
     assert worst < 0.008
     assert _seed_ratio_worst(2.5) > 3 * worst
     assert _seed_ratio_worst(10.0) > 3 * worst
+
+
+def test_sum_over_nodes_is_the_rule_and_differentiates():
+    # the loop over a rule's nodes (every node inside the loop, zero start) gives the rule's sum
+    # of a cubic over [a, a + h] exactly (4-point Gauss), and its derivative along h
+    from jaxterra.quadrature import gauss_legendre, map_nodes, sum_over_nodes
+
+    rule = gauss_legendre(4)
+    t, w = jnp.asarray(rule.nodes), jnp.asarray(rule.weights)
+
+    def sums(a, h):
+        def body(k, acc):
+            x, wk = map_nodes(a, h, t[k], w[k])
+            terms = (wk * x**3, wk * x)
+            return terms if acc is None else tuple(s + v for s, v in zip(acc, terms))
+        return sum_over_nodes(body, rule.size)
+
+    a, h = jnp.array([0.0, 1.0, -2.0]), jnp.array([1.0, 0.5, 3.0])
+    cube, lin = sums(a, h)
+    b = a + h
+    np.testing.assert_allclose(cube, (b**4 - a**4) / 4, rtol=1e-6)
+    np.testing.assert_allclose(lin, (b**2 - a**2) / 2, rtol=1e-6)
+    d_h = jax.grad(lambda h_: jnp.sum(sums(a, h_)[0]))(h)
+    np.testing.assert_allclose(d_h, b**3, rtol=1e-5)  # d/dh of the integral: f(a + h)
