@@ -243,7 +243,7 @@ def main(argv=None):
         fn = maker.get(name, lambda r, st, chunk: make_fn(r, st, chunk=chunk))(rule, steps, chunk)
         sub = [a[:n_main] for a in dev]
         compile_s, run_s = timed(fn, *sub)
-        cpu_s = best_cpu_s(fn, *sub)  # least of 3, as the wall time, the ceiling, the gradient
+        cpu_s = best_cpu_s(fn, *sub)  # least of 3, as the wall time and the ceiling
         out = jax.block_until_ready(fn(*sub))
         z, dp, t, code = (np.asarray(a) for a in out)
         measured[name] = (compile_s, run_s, cpu_s, z, dp, t, code, rule, steps, chunk)
