@@ -12,6 +12,7 @@ jax.config.update("jax_enable_x64", True)
 
 import dataclasses  # noqa: E402
 import json  # noqa: E402
+import types  # noqa: E402
 
 import jax.numpy as jnp  # noqa: E402
 import numpy as np  # noqa: E402
@@ -473,11 +474,26 @@ def test_loss_gradient_matches_finite_differences():
 def test_second_fit_does_not_recompile():
     tests = make_tests(noise=0.01)
     fit_soil(tests, ("c", "phi", "K"), start=START, model=track_model)
-    init, run, fin = jfit.solvers._compiled(*before_key(tests))
-    n_run = run._cache_size()
+    runs = [jfit.solvers._compiled(*before_key(tests), fast)[1] for fast in (False, True)]
+    n_run = [run._cache_size() for run in runs]
+    assert sum(n_run) >= 1
     fit_soil(make_tests(noise=0.01, seed=9), ("c", "phi", "K"), start=START.replace(c=3e3),
              model=track_model)
-    assert run._cache_size() == n_run
+    assert [run._cache_size() for run in runs] == n_run
+
+
+def test_fast_compile_is_chosen_by_size_and_changes_no_result(monkeypatch):
+    small = [types.SimpleNamespace(slip=np.zeros(20))]  # 20 readings
+    assert jfit.solvers._fast_compile(small, np.zeros((1, 6)), 50)
+    assert not jfit.solvers._fast_compile(small, np.zeros((128, 6)), 100)
+    tests = make_tests(noise=0.01)
+    results = []
+    for budget in (0, 10**9):  # the optimised loop, then the fast-compiled one
+        monkeypatch.setattr(jfit.solvers, "_FAST_COMPILE_BUDGET", budget)
+        results.append(fit_soil(tests, ("c", "phi", "K"), start=START, model=track_model))
+    assert jfit.solvers._fast_compile(jfit.problem._group(tests, 0), np.zeros((1, 3)), 100)
+    np.testing.assert_allclose(results[0].values, results[1].values, rtol=1e-9)
+    assert int(results[0].iterations) == int(results[1].iterations)
 
 
 def before_key(tests):

@@ -148,12 +148,29 @@ def _opt_step(problem, method, lr, s: _OptState, tests, base) -> _OptState:
 # ----------------------------------------------------------------------------- compiled chunks
 #: XLA options of a program that runs once per fit
 _ONE_SHOT = {"xla_backend_optimization_level": 0}
+#: A fit whose iterations are cheap compiles its loop with :data:`_ONE_SHOT` as well. Measured
+#: on the six-parameter fit of ``benchmarks/fit.py`` (four curves, 20 readings, float64, 2-core
+#: CPU), compiled side by side in one process: one start, the loop compiles in 3.0-3.5 s
+#: instead of 3.9-4.5 s and an iteration takes 2.0-2.9 ms instead of 1.1-1.2 ms; 16 starts,
+#: 3.0 s instead of 7.6 s, 22 ms instead of 20 ms; 128 starts, 3.2 s instead of 5.2 s, 177 ms
+#: instead of 106 ms. About 30 us are lost per reading, start and iteration, so the loop is
+#: compiled fast where readings x starts x ``max_iter`` stay under this budget (under 1 s lost
+#: at worst, for the 1-4 s saved).
+_FAST_COMPILE_BUDGET = 32_000
+
+
+def _fast_compile(tests, u0, max_iter) -> bool:
+    """Whether the fit's loop is compiled at the lowest optimisation level (see
+    :data:`_FAST_COMPILE_BUDGET`): readings x starts x iterations (x curves) under the budget."""
+    readings = sum(int(np.size(t.slip)) for t in tests)  # a batch's curves included
+    return readings * int(np.shape(u0)[-2]) * int(max_iter) <= _FAST_COMPILE_BUDGET
 
 
 @functools.lru_cache(maxsize=64)
-def _compiled(problem, method, lr, batched):
+def _compiled(problem, method, lr, batched, fast=False):
     """``(init, run, fin)`` compiled for one problem: vmapped over starting points (tests and
-    base shared), then over curves if ``batched``."""
+    base shared), then over curves if ``batched``; ``fast``: the loop at the lowest
+    optimisation level (:func:`_fast_compile`)."""
     if method == "lm":
         def init(u, tests, base):
             m = sum(jnp.size(getattr(t, q)) for t in tests for q in problem.quantities) \
@@ -186,7 +203,9 @@ def _compiled(problem, method, lr, batched):
         fin_v = jax.vmap(fin, in_axes=(0, 0, 0, 0))
     # fin runs once per fit on matrices of the parameters' size: compiled for compile time
     # (0.5 -> 0.2 s for a six-parameter fit), its run time is negligible either way
-    return jax.jit(init_v), jax.jit(run_v), jax.jit(fin_v, compiler_options=_ONE_SHOT)
+    run_options = _ONE_SHOT if fast else None
+    return (jax.jit(init_v), jax.jit(run_v, compiler_options=run_options),
+            jax.jit(fin_v, compiler_options=_ONE_SHOT))
 
 
 # ----------------------------------------------------------------------------- the run
@@ -232,7 +251,7 @@ def _fit_status(done, finite, interrupted):
 
 def _run(problem, method, lr, batched, u0, tests, base, max_iter, chunk, progress, callback):
     """Fit from the starting points ``u0`` (..., n_starts, p) and keep the best start."""
-    init, run, fin = _compiled(problem, method, lr, batched)
+    init, run, fin = _compiled(problem, method, lr, batched, _fast_compile(tests, u0, max_iter))
     state = init(u0, tests, base)
     jax.block_until_ready(state)
     state, interrupted = _iterate(run, state, method, tests, base, max_iter, chunk, progress,
