@@ -138,11 +138,25 @@ def sum_over_nodes(body, size: int):
     :func:`jax.eval_shape`: a first node peeled off the loop to set them compiles to kernels of
     its own outside it, costlier than the loop's, most of all under differentiation (the soil
     gradient of the default steady state costs 1.9 forward passes this way, 2.1-2.2 with the
-    first node peeled). The body is rematerialised under reverse-mode differentiation (recomputing
-    a node is cheaper than storing it).
+    first node peeled). Under reverse-mode differentiation the body is rematerialised but for its
+    transcendental results (exp, log, expm1, ...: :func:`_saveable`), which are stored, one array
+    of the points' shape per node each (the default patch: 9 per node, 360 bytes per point in
+    float32). Measured, soil gradient of the default steady state over forward passes: 1.46
+    storing them, 1.88 recomputing the whole node (10,000 points); 1.87 and 1.94 at 100,000,
+    where fresh memory for the stored values costs page faults.
     """
     zeros = tuple(_zeros(a) for a in jax.eval_shape(body, 0, None))
-    return jax.lax.fori_loop(0, size, jax.checkpoint(body), zeros)
+    return jax.lax.fori_loop(0, size, jax.checkpoint(body, policy=_saveable), zeros)
+
+
+_TRANSCENDENTAL = frozenset({"exp", "exp2", "log", "expm1", "log1p", "pow", "tan", "sin", "cos",
+                             "sqrt", "rsqrt", "atan2", "asin", "acos", "tanh", "logistic"})
+
+
+def _saveable(prim, *_, **__):
+    """``jax.checkpoint`` policy of the node loops: store the transcendental functions' results,
+    recompute the rest of a node."""
+    return prim.name in _TRANSCENDENTAL
 
 
 def _zeros(struct):

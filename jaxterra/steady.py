@@ -22,10 +22,10 @@ of the bottom, so it carries less than Bekker's distribution at the same sinkage
 
 Derivatives follow the implicit function theorem (a ``jax.custom_jvp`` on the solve and the
 forces at its root): the iteration itself is never differentiated; at the solution
-dz0 = -(dW/dp . dp - d load) / W_z and dF = dF/dp . dp + dF/dz dz0, from one forward-mode pass
-along z and one along the parameters' tangents, so gradients with respect to every soil and gear
-parameter (and the load, slip and previous rut) are exact and do not depend on the number of
-steps.
+dz0 = -(dW/dp . dp - d load) / W_z and dF = dF/dp . dp + dF/dz dz0, from a forward-mode pass
+along z nested in one along the parameters' tangents, so gradients with respect to every soil
+and gear parameter (and the load, slip and previous rut) are exact and do not depend on the
+number of steps.
 
 Status codes (:mod:`jaxterra.status`): CONVERGED when ``|W - load|`` <= rtol load; OUT_OF_CONTACT
 for a traced load <= 0 (zero forces); NOT_CONVERGED when the load cannot be carried with the
@@ -234,18 +234,19 @@ def _equilibrium(soil, gear, load, slip, previous_sinkage, dynamic, static, rule
 def _equilibrium_jvp(static, rule, steps, method, primals, tangents):
     """Implicit derivatives at the root: with F(z, p) the forces and W their vertical part,
     dz* = -(dW/dp . dp - d load) / (dW/dz) and dF = dF/dp . dp + dF/dz dz*. The iteration is
-    never differentiated: one pass along z and one along the parameters' tangents."""
+    never differentiated: a pass along z nested in one along the parameters' tangents, one node
+    loop whose primal is (F, dF/dz) (a soil gradient on 10,000 points: 1.46 forward passes,
+    1.59 with a loop for each pass)."""
     soil, gear, load, slip, prev, dynamic = primals
     d_soil, d_gear, d_load, d_slip, d_prev, d_dynamic = tangents
     z, width = _iterate(soil, gear, load, slip, prev, _combine(dynamic, static), rule, steps,
                         method)
-    # two forward passes (each recomputes the primal): one jax.linearize shared by both
-    # measured slower (2.6-2.7 vs 2.4-2.5 forward solves per gradient)
-    forces, f_z = jax.jvp(lambda z_: _forces_fn(static, rule, prev)(z_, soil, gear, slip,
-                                                                     dynamic),
-                          (z,), (jnp.ones_like(z),))
-    _, f_p = jax.jvp(lambda s, g, sl, d, pv: _forces_fn(static, rule, pv)(z, s, g, sl, d),
-                     (soil, gear, slip, dynamic, prev), (d_soil, d_gear, d_slip, d_dynamic, d_prev))
+
+    def with_slope(s, g, sl, d, pv):  # (F, dF/dz) at z
+        return jax.jvp(lambda z_: _forces_fn(static, rule, pv)(z_, s, g, sl, d), (z,),
+                       (jnp.ones_like(z),))
+    (forces, f_z), (f_p, _) = jax.jvp(with_slope, (soil, gear, slip, dynamic, prev),
+                                      (d_soil, d_gear, d_slip, d_dynamic, d_prev))
     w_z = f_z.vertical_force
     ok = w_z > 0
     z_dot = jnp.where(ok, -(f_p.vertical_force - d_load) / jnp.where(ok, w_z, 1.0), 0.0)
