@@ -91,9 +91,15 @@ def _rows_steady_state(d: dict) -> list[dict]:
                      "jaxterra": default["points_per_cpu_s"], "reference": base,
                      "ratio": d["default_over_baseline_cpu"]})
     if "default_gradient_over_forward" in d:
-        rows.append({"what": "steady state, gradient of DP with respect to the soil / forward "
-                             "solve [CPU time]",
+        n = d.get("default", {}).get("points", 100_000)
+        rows.append({"what": f"steady state, gradient of DP with respect to the soil / forward "
+                             f"solve, {n:,} points [CPU time]",
                      "jaxterra": d["default_gradient_over_forward"], "reference": None,
+                     "ratio": None})
+    if "default_gradient_over_forward_10k" in d:
+        rows.append({"what": "steady state, gradient of DP with respect to the soil / forward "
+                             "solve, 10,000 points [CPU time]",
+                     "jaxterra": d["default_gradient_over_forward_10k"], "reference": None,
                      "ratio": None})
     acc = d.get("default_accuracy_vs_converged_f64")
     if acc:

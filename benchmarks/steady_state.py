@@ -18,8 +18,9 @@ runs on one core, as a researcher's script would.
 Also measured in the same run: the ceiling (the node's own arithmetic fused over 1e7 float32
 elements, :func:`ceiling`), so each configuration reports its share of it (node evaluations per
 CPU-second over the ceiling's); the cost of a gradient with respect to the soil over that of the
-forward solve; and, with ``--baseline DIR`` (a checkout of an earlier version), that version's
-default in a subprocess, for the speed-up in points per CPU-second.
+forward solve (on the main batch and on 10,000 points); and, with ``--baseline DIR`` (a
+checkout of an earlier version), that version's default in a subprocess, for the speed-up in
+points per CPU-second.
 
 Prints ONE JSON line. ``--quick`` uses smaller batches (for a smoke test).
 """
@@ -252,6 +253,9 @@ def main(argv=None):
                                                              else 10_000_000)
     result["default_gradient_over_forward"] = gradient_cost(
         DEFAULT_PATCH_RULE, DEFAULT_NEWTON_STEPS, *[a[:n_main] for a in dev])
+    # a fit's or a sweep chunk's size, where the node loops' stored values stay in reused memory
+    result["default_gradient_over_forward_10k"] = gradient_cost(
+        DEFAULT_PATCH_RULE, DEFAULT_NEWTON_STEPS, *[a[:10_000] for a in dev])
     if args.baseline:
         base_pps, where = baseline_points_per_cpu_s(args.baseline, n_main)
         result["baseline"] = {"src": where, "points_per_cpu_s": base_pps}
