@@ -236,7 +236,7 @@ def _equilibrium_jvp(static, rule, steps, method, primals, tangents):
     dz* = -(dW/dp . dp - d load) / (dW/dz) and dF = dF/dp . dp + dF/dz dz*. The iteration is
     never differentiated: a pass along z nested in one along the parameters' tangents, one node
     loop whose primal is (F, dF/dz) (a soil gradient on 10,000 points: 1.46 forward passes,
-    1.59 with a loop for each pass)."""
+    1.59 with a loop for each pass; a six-parameter fit's jacfwd traces 0.5 s longer)."""
     soil, gear, load, slip, prev, dynamic = primals
     d_soil, d_gear, d_load, d_slip, d_prev, d_dynamic = tangents
     z, width = _iterate(soil, gear, load, slip, prev, _combine(dynamic, static), rule, steps,
