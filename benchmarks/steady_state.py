@@ -253,7 +253,7 @@ def main(argv=None):
                                                              else 10_000_000)
     result["default_gradient_over_forward"] = gradient_cost(
         DEFAULT_PATCH_RULE, DEFAULT_NEWTON_STEPS, *[a[:n_main] for a in dev])
-    # a fit's or a sweep chunk's size, where the node loops' stored values stay in reused memory
+    # a fit's or a sweep chunk's size, where the node loops' stored values stay in cache
     result["default_gradient_over_forward_10k"] = gradient_cost(
         DEFAULT_PATCH_RULE, DEFAULT_NEWTON_STEPS, *[a[:10_000] for a in dev])
     if args.baseline:

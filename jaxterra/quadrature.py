@@ -143,7 +143,7 @@ def sum_over_nodes(body, size: int):
     of the points' shape per node each (the default patch: 9 per node, 360 bytes per point in
     float32). Measured, soil gradient of the default steady state over forward passes: 1.46
     storing them, 1.88 recomputing the whole node (10,000 points); 1.87 and 1.94 at 100,000,
-    where fresh memory for the stored values costs page faults.
+    where the stored values (36 MB) no longer stay in cache.
     """
     zeros = tuple(_zeros(a) for a in jax.eval_shape(body, 0, None))
     return jax.lax.fori_loop(0, size, jax.checkpoint(body, policy=_saveable), zeros)
