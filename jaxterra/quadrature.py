@@ -134,16 +134,17 @@ def sum_over_nodes(body, size: int):
     """The sums ``body`` accumulates over the nodes k = 0 .. size - 1 of a rule.
 
     ``body(k, acc)`` returns the tuple ``acc`` plus node k's terms (``acc`` None: the terms
-    alone). Every node runs inside one ``lax.fori_loop`` from zero accumulators, their shapes from
-    :func:`jax.eval_shape`: a first node peeled off the loop to set them compiles to kernels of
-    its own outside it, costlier than the loop's, most of all under differentiation (the soil
-    gradient of the default steady state costs 1.9 forward passes this way, 2.1-2.2 with the
-    first node peeled). Under reverse-mode differentiation the body is rematerialised but for its
-    transcendental results (exp, log, expm1, ...: :func:`_saveable`), which are stored, one array
-    of the points' shape per node each (the default patch: 9 per node, 360 bytes per point in
-    float32). Measured, soil gradient of the default steady state over forward passes: 1.46
-    storing them, 1.88 recomputing the whole node (10,000 points); 1.87 and 1.94 at 100,000,
-    where the stored values (36 MB) no longer stay in cache.
+    alone). Every node runs inside one ``lax.fori_loop`` from zero accumulators, their shapes
+    from :func:`jax.eval_shape`: a first node peeled off the loop to set them compiles to
+    kernels of its own outside it, costlier than the loop's, most of all under differentiation
+    (before the stored values below, the soil gradient of the default steady state cost 1.9
+    forward passes this way, 2.1-2.2 with the first node peeled). Under reverse-mode
+    differentiation the body is rematerialised but for its transcendental results (exp, log,
+    expm1, ...: :func:`_saveable`), which are stored, one array of the points' shape per node
+    each (the default patch: 9 per node, 360 bytes per point in float32). Measured, soil
+    gradient of the default steady state over forward passes: 1.46 storing them, 1.88
+    recomputing the whole node (10,000 points); 1.87 and 1.94 at 100,000, where the stored
+    values (36 MB) no longer stay in cache.
     """
     zeros = tuple(_zeros(a) for a in jax.eval_shape(body, 0, None))
     return jax.lax.fori_loop(0, size, jax.checkpoint(body, policy=_saveable), zeros)
