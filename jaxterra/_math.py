@@ -6,9 +6,12 @@ differentiated; these helpers first replace the unsafe argument by a harmless on
 
 from __future__ import annotations
 
+import math
+
 import jax.numpy as jnp
 
-__all__ = ["safe_pow", "pos_pow", "safe_sqrt", "safe_arccos", "safe_log", "safe_exp", "safe_div"]
+__all__ = ["safe_pow", "pos_pow", "safe_sqrt", "safe_arccos", "safe_log", "safe_exp", "safe_div",
+           "atan2"]
 
 
 def safe_pow(x, n):
@@ -62,3 +65,36 @@ def safe_div(num, den, tiny=1e-30):
     """num/den with the denominator kept away from 0 (sign preserved)."""
     den = jnp.where(jnp.abs(den) < tiny, jnp.where(den < 0, -tiny, tiny), den)
     return num / den
+
+
+#: atan(v) / v as a polynomial in v^2 on [0, 1] (least squares with weights iterated towards the
+#: minimax of the absolute error): |error| <= 1.2e-7 rad evaluated in float32, at its rounding
+_ATAN_COEFFS = (0.999999335647318, -0.33329860911008447, 0.1994656631607496,
+                -0.13908630641126365, 0.09642196486783094, -0.05591228176496543,
+                0.02186291032120591, -0.00405455078649454)
+
+
+def atan2(y, x):
+    """The angle of (x, y) [rad], in (-pi, pi]: ``jnp.arctan2`` in float64; in float32 one
+    division and a polynomial (:data:`_ATAN_COEFFS`, within 3.1e-7 rad of the float64 value).
+
+    XLA's CPU ``atan2`` is about three times the cost of the polynomial per element in float32
+    and is not fused with its neighbours; the vehicle's contact evaluates four per wheel and
+    step. The octant is reduced by swapping so that |y / x| <= 1 (atan(u) = sign(u) pi/2 -
+    atan(1/u)); the value and its gradient are smooth through y = 0. atan2(0, 0) = 0, like
+    ``jnp.arctan2``; its gradient there is 0.
+    """
+    y, x = jnp.asarray(y), jnp.asarray(x)
+    if jnp.result_type(y, x) != jnp.float32:
+        return jnp.arctan2(y, x)
+    swap = jnp.abs(y) > jnp.abs(x)
+    num = jnp.where(swap, x, y)
+    den = jnp.where(swap, y, x)
+    v = num / jnp.where(den == 0, 1.0, den)
+    v2 = v * v
+    p = _ATAN_COEFFS[-1]
+    for c in reversed(_ATAN_COEFFS[:-1]):
+        p = p * v2 + c
+    r = v * p
+    half = jnp.where(y >= 0, 0.5 * math.pi, -0.5 * math.pi)
+    return jnp.where(swap, half - r, jnp.where(x < 0, r + 2.0 * half, r))

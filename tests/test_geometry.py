@@ -60,3 +60,73 @@ def test_entry_angle_is_arccos_and_saturates():
     inside = (z > 0) & (z < 2 * r)
     np.testing.assert_allclose(th[inside], np.arccos(1.0 - z[inside] / r), rtol=1e-7)
     assert th[0] == 0.0 and th[1] == 0.0 and th[-1] == math.pi and th[-2] == math.pi
+
+
+def test_float32_atan2_holds_float32_accuracy_in_every_quadrant():
+    from jaxterra._math import atan2
+    rng = np.random.default_rng(0)
+    ang = np.concatenate([np.linspace(-math.pi, math.pi, 20001), [math.pi, -math.pi / 2]])
+    rad = np.exp(rng.uniform(-8, 8, ang.size))
+    y, x = (rad * np.sin(ang)).astype(np.float32), (rad * np.cos(ang)).astype(np.float32)
+    edges = np.array([[0, 1], [0, -1], [1, 0], [-1, 0], [0, 0], [1, 1], [-1, -1], [2, -2]],
+                     np.float32)
+    y, x = np.concatenate([y, edges[:, 0]]), np.concatenate([x, edges[:, 1]])
+    got = np.asarray(atan2(jnp.asarray(y), jnp.asarray(x)))
+    want = np.arctan2(y.astype(float), x.astype(float))
+    assert got.dtype == np.float32
+    # a few ulp of pi (2.4e-7) at worst, and the branch cut where arctan2 puts it
+    assert np.max(np.abs(got - want)) < 5e-7, np.max(np.abs(got - want))
+    np.testing.assert_allclose(got[-8:], [0, math.pi, math.pi / 2, -math.pi / 2, 0,
+                                          math.pi / 4, -3 * math.pi / 4, 3 * math.pi / 4],
+                               atol=3e-7)
+    # the gradient: (d/dy, d/dx) = (x, -y) / (x^2 + y^2), smooth through y = 0 and |y| = |x|
+    pts = np.array([[0.0, 1.0], [1e-3, 1.0], [1.0, 1.0], [1.0, -0.999], [-0.3, -2.0],
+                    [5.0, 0.01]], np.float32)
+    g = jax.vmap(jax.grad(atan2, argnums=(0, 1)))(jnp.asarray(pts[:, 0]), jnp.asarray(pts[:, 1]))
+    r2 = pts[:, 0] ** 2 + pts[:, 1] ** 2
+    np.testing.assert_allclose(np.asarray(g[0]), pts[:, 1] / r2, rtol=2e-5, atol=1e-6)
+    np.testing.assert_allclose(np.asarray(g[1]), -pts[:, 0] / r2, rtol=2e-5, atol=1e-6)
+
+
+@pytest.mark.usefixtures("x64")
+def test_float64_atan2_is_numpys():
+    from jaxterra._math import atan2
+    y, x = np.random.default_rng(1).normal(size=(2, 1000))
+    np.testing.assert_allclose(np.asarray(atan2(jnp.asarray(y), jnp.asarray(x))),
+                               np.arctan2(y, x), rtol=1e-15, atol=1e-15)
+
+
+def test_float32_entry_angle_holds_float32_accuracy():
+    r = 0.3
+    z = np.concatenate([np.geomspace(1e-7, 0.3, 500), np.linspace(0.3, 0.6, 500)[1:-1]])
+    th = np.asarray(entry_angle(np.float32(r), jnp.asarray(z, jnp.float32)))
+    want = 2.0 * np.arcsin(np.sqrt(z.astype(np.float32).astype(float) / (2 * r)))
+    assert th.dtype == np.float32
+    np.testing.assert_allclose(th, want, rtol=4e-7, atol=2e-7)
+
+
+def test_float32_cos_sin_hold_float32_accuracy_after_range_reduction():
+    from jaxterra.contact.geometry import cos_sin
+    x = np.concatenate([np.linspace(-100.0, 100.0, 200001), np.geomspace(1e-7, 1.0, 300),
+                        [math.pi, -math.pi, 0.5 * math.pi, 0.0]]).astype(np.float32)
+    c, s = (np.asarray(v) for v in cos_sin(jnp.asarray(x)))
+    assert c.dtype == np.float32 and s.dtype == np.float32
+    xd = x.astype(float)
+    assert np.max(np.abs(c - np.cos(xd))) < 3e-7 and np.max(np.abs(s - np.sin(xd))) < 3e-7
+    small = np.abs(xd) < 1.0  # sin keeps its relative accuracy at small angles
+    np.testing.assert_allclose(s[small], np.sin(xd[small]), rtol=5e-7, atol=0)
+    # derivatives (-sin, cos), by the identities of vers_xms
+    pts = jnp.asarray([-7.0, -1.0, 0.0, 1e-3, 2.5, 40.0], jnp.float32)
+    dc = jax.vmap(jax.grad(lambda t: cos_sin(t)[0]))(pts)
+    ds = jax.vmap(jax.grad(lambda t: cos_sin(t)[1]))(pts)
+    np.testing.assert_allclose(np.asarray(dc), -np.sin(np.asarray(pts, float)), atol=3e-7)
+    np.testing.assert_allclose(np.asarray(ds), np.cos(np.asarray(pts, float)), atol=3e-7)
+
+
+@pytest.mark.usefixtures("x64")
+def test_float64_cos_sin_are_numpys():
+    from jaxterra.contact.geometry import cos_sin
+    x = np.linspace(-50, 50, 1001)
+    c, s = cos_sin(jnp.asarray(x))
+    np.testing.assert_array_equal(np.asarray(c), np.asarray(jnp.cos(jnp.asarray(x))))
+    np.testing.assert_array_equal(np.asarray(s), np.asarray(jnp.sin(jnp.asarray(x))))

@@ -146,7 +146,7 @@ EXEMPT = {"empirical.py"}
     ("Bekker's modulus k_c/b + k_phi", r"k_c\s*/\s*\w+\s*\+\s*\w*k_phi",
      "laws/pressure_sinkage.py"),
     ("the Janosi-Hanamoto factor", r"expm1\(", "laws/shear.py"),
-    ("the entry angle", r"arcsin\(", "contact/geometry.py"),
+    ("the entry angle", r"arcsin\(|atan2\(jnp\.sqrt", "contact/geometry.py"),
     ("the mapping of rule nodes onto a patch", r"\bh\s*\*\s*t\b|\bspan\s*\*\s*u\b",
      "quadrature.py"),
 ])

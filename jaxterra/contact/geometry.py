@@ -11,7 +11,7 @@ import math
 import jax
 import jax.numpy as jnp
 
-from .._math import safe_div
+from .._math import atan2, safe_div
 
 __all__ = ["entry_angle", "rear_to_front", "front_to_rear", "vers_xms"]
 
@@ -23,11 +23,14 @@ def entry_angle(radius, sinkage):
     ----------
     radius : r [m]
     sinkage : z0 [m]
+
+    Evaluated as 2 atan2(sqrt(h), sqrt(1 - h)), h = z0 / 2r (:func:`jaxterra._math.atan2`).
     """
     h = jnp.asarray(sinkage) / (2.0 * radius)
     inside = (h > 0) & (h < 1)
     hs = jnp.where(inside, h, 0.25)
-    return jnp.where(inside, 2.0 * jnp.arcsin(jnp.sqrt(hs)), jnp.where(h >= 1, math.pi, 0.0))
+    angle = 2.0 * atan2(jnp.sqrt(hs), jnp.sqrt(1.0 - hs))  # 2 arcsin(sqrt(h))
+    return jnp.where(inside, angle, jnp.where(h >= 1, math.pi, 0.0))
 
 
 def _horner(coeffs, x2):

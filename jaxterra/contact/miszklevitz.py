@@ -264,17 +264,6 @@ def _symmetric(rule: Rule) -> bool:
                for k in range(len(n)))
 
 
-def _node_trig(u, symmetric: bool):
-    """cos u, sin u on the trailing node axis; for a node set symmetric about the patch centre
-    (u odd in the node index) only the first half is evaluated and mirrored."""
-    if not symmetric:
-        return jnp.cos(u), jnp.sin(u)
-    k = u.shape[-1] // 2
-    cu, su = jnp.cos(u[..., : u.shape[-1] - k]), jnp.sin(u[..., : u.shape[-1] - k])
-    return (jnp.concatenate([cu, cu[..., :k][..., ::-1]], axis=-1),
-            jnp.concatenate([su, -su[..., :k][..., ::-1]], axis=-1))
-
-
 def wheel_soil_forces(gear, soil, position, pitch, spin, velocity, terrain: LocalTerrain, *,
                       rule: Rule = VEHICLE_RULE, speed_eps: float = SPEED_EPS,
                       slip=None) -> ContactForces:
@@ -367,7 +356,11 @@ def patch_forces(gear, soil, psi1, psi2, a_o, c1, s1, sinkage, exit_penetration,
     soil_ = jax.tree_util.tree_map(_ex, soil)  # soil values against the trailing node axis
 
     def at_nodes(t):  # cos, sin of psi - psi0 at t (psi = psi1 - h t); j there (eq. 49)
-        cu, su = _node_trig(hh * (0.5 - t), symmetric)
+        # every node's own cos and sin: mirroring half of them about the patch centre
+        # (a symmetric rule's u is odd in the node index) costs two concatenates, which took
+        # longer than the trigonometry they save in the vehicle's step
+        u = hh * (0.5 - t)
+        cu, su = jnp.cos(u), jnp.sin(u)
         cos_p, sin_p = c0_ * cu - s0_ * su, s0_ * cu + c0_ * su
         j = r_ * (wr_ * hh * t + vx_ * (cos_p - c1_) + vz_ * (sin_p - s1_)) / D_
         return cu, su, j

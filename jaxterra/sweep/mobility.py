@@ -58,7 +58,7 @@ import jax.numpy as jnp
 import numpy as np
 
 from .. import status as _status
-from .._math import safe_div
+from .._math import atan2, safe_div
 
 __all__ = ["Mobility", "METRICS", "SOIL_FIELDS", "GEARS", "LAW_DOMAINS", "law_inputs",
            "side_slope_capacity"]
@@ -441,7 +441,7 @@ def side_slope_capacity(soil, gear, load, slip, *, max_slip_angle, distribution=
     a0 = jnp.zeros(jnp.shape(weight), dtype=jnp.result_type(weight, float))
     g0 = gap(a0)
     g0c = jnp.clip(g0, 0.0, 1.0 - 1e-9)
-    alpha = jnp.arctan2(g0c, jnp.sqrt(1.0 - g0c * g0c))  # the fixed-point guess arcsin(g0)
+    alpha = atan2(g0c, jnp.sqrt(1.0 - g0c * g0c))  # the fixed-point guess arcsin(g0)
     for _ in range(int(iterations)):
         g = gap(alpha)
         den = g - g0

@@ -7,9 +7,11 @@ is (front first, so the rear wheel runs in the front wheel's rut; :func:`terrain
 the shift logic (unless the gear is fixed). The loop is a ``lax.scan`` over saved points around an
 inner ``lax.scan`` over ``save_every`` steps whose body is wrapped in ``jax.checkpoint``, so
 reverse-mode gradients store one carry per step (not every intermediate of every stage) and the
-saved trajectory has n_steps / save_every + 1 points whatever the number of steps. The state is
-raveled into one vector for the integrator, whose right-hand side is traced once per kind of
-step (the RK4 start and the predictor-corrector); the diagnostics are traced once more.
+saved trajectory has n_steps / save_every + 1 points whatever the number of steps. The
+integrator works on the state's pytree, field by field: raveled into one vector, a batch of
+vehicles would hold it as a (vehicles, 11) array whose fields every kernel reads with a stride of
+11 (7 % slower at 1,000 vehicles). The right-hand side is traced once per kind of step (the RK4
+start and the predictor-corrector); the diagnostics are traced once more.
 
 The carry holds the state, the current profile (N,), the gear and the integrator's back values;
 ``simulate`` is a pure function of pytrees, so it ``vmap``s over vehicles, soils, terrains and
@@ -28,9 +30,9 @@ from typing import Any
 
 import jax
 import jax.numpy as jnp
-from jax.flatten_util import ravel_pytree
 
 from .. import status as _status
+from .._math import atan2
 from ..contact.miszklevitz import VEHICLE_RULE, Miszklevitz
 from ..quadrature import Rule
 from ..soil import check_range, is_concrete
@@ -82,14 +84,12 @@ class Trajectory:
 _derivatives = jax.jit(derivatives, static_argnames=("rule",))
 
 
-def _step_fn(vehicle, terrain, table, throttle, rule, method, fixed_gear, unravel):
-    """The step on the state raveled into one vector (``unravel`` rebuilds the VehicleState), so
-    the integrator's arithmetic is a few vector operations, not one per field."""
+def _step_fn(vehicle, terrain, table, throttle, rule, method, fixed_gear):
+    """The step on the :class:`VehicleState` pytree."""
     def f_of(current, gear):
         def f(t, y):
-            d = _derivatives(vehicle, terrain, table, current, gear, throttle, unravel(y),
-                            rule=rule)[0]
-            return ravel_pytree(d)[0]
+            return _derivatives(vehicle, terrain, table, current, gear, throttle, y,
+                                rule=rule)[0]
         return f
 
     front, rear = vehicle.front_wheel, vehicle.rear_wheel
@@ -102,12 +102,14 @@ def _step_fn(vehicle, terrain, table, throttle, rule, method, fixed_gear, unrave
         px, pz, _, _ = hub_positions(vehicle, y_new)
         r = jnp.stack([front.radius, rear.radius])
         rise, run, _ = ground_slope(terrain, px, r)
-        slope = jnp.arctan2(rise, run)
+        length = jnp.sqrt(rise * rise + run * run)
+        cs, sn = run / length, rise / length  # of the chord's slope, no arctangent
         if same:  # both wheels at once (a scatter-min: the same as front, then rear)
-            return press(terrain, table, current, (px0, pz0), (px, pz), stacked, slope)
+            return press(terrain, table, current, (px0, pz0), (px, pz), stacked,
+                         slope_cs=(cs, sn))
         for i, wheel in enumerate((front, rear)):
             current = press(terrain, table, current, (px0[i], pz0[i]), (px[i], pz[i]), wheel,
-                            slope[i])
+                            slope_cs=(cs[i], sn[i]))
         return current
 
     def step(carry, k, dt):
@@ -118,10 +120,9 @@ def _step_fn(vehicle, terrain, table, throttle, rule, method, fixed_gear, unrave
             y_new = rk4_step(f, t, y, dt)
         else:
             y_new, hc = hamming_step(f, t, y, dt, hc, k)
-        s_new = unravel(y_new)
-        current = press_all(current, unravel(y), s_new)
+        current = press_all(current, y, y_new)
         if fixed_gear is None:
-            gear = shift_gear(vehicle.powertrain, gear, s_new.spin + s_new.pitch_rate)
+            gear = shift_gear(vehicle.powertrain, gear, y_new.spin + y_new.pitch_rate)
         return (y_new, current, gear, hc)
 
     return step
@@ -135,8 +136,7 @@ def _simulate(vehicle, terrain, initial_state, dt, throttle, initial_gear, *, n_
     dt = jnp.asarray(dt)
     gear0 = jnp.asarray(initial_gear if fixed_gear is None else fixed_gear, jnp.int32)
     y0 = jax.tree_util.tree_map(lambda v: jnp.asarray(v, dtype=dt.dtype), initial_state)
-    y0, unravel = ravel_pytree(y0)
-    step = _step_fn(vehicle, terrain, table, throttle, rule, method, fixed_gear, unravel)
+    step = _step_fn(vehicle, terrain, table, throttle, rule, method, fixed_gear)
     hc = hamming_init(y0)
     n_save = n_steps // save_every
 
@@ -145,8 +145,7 @@ def _simulate(vehicle, terrain, initial_state, dt, throttle, initial_gear, *, n_
         return step(carry, k, dt), None
 
     def diag(y, current, g):
-        return _derivatives(vehicle, terrain, table, current, g, throttle, unravel(y),
-                           rule=rule)[1]
+        return _derivatives(vehicle, terrain, table, current, g, throttle, y, rule=rule)[1]
 
     def chunk(carry, s):
         return jax.lax.scan(inner, carry, s * save_every + jnp.arange(save_every))[0]
@@ -161,7 +160,6 @@ def _simulate(vehicle, terrain, initial_state, dt, throttle, initial_gear, *, n_
     carry0 = (y0, terrain.current, gear0, hc)
     carry, (states, gears, diags) = jax.lax.scan(outer, carry0, jnp.arange(n_save + 1))
     y_end, current, _, _ = carry
-    y_end, states = unravel(y_end), jax.vmap(unravel)(states)
     times = dt * save_every * jnp.arange(n_save + 1)
     finite = jnp.all(jnp.stack([jnp.all(jnp.isfinite(x)) for x in
                                 jax.tree_util.tree_leaves((states, current))]))
@@ -242,7 +240,7 @@ def rest_state(vehicle: Vehicle, terrain: Terrain, *, x=0.0, speed=0.0, sinkage=
     xs = terrain.x
     z_front = jnp.interp(x + a[0], xs, terrain.original)
     z_rear = jnp.interp(x + a[1], xs, terrain.original)
-    slope = jnp.arctan2(z_front - z_rear, a[0] - a[1])
+    slope = atan2(z_front - z_rear, a[0] - a[1])
     r = jnp.stack([vehicle.front_wheel.radius, vehicle.rear_wheel.radius])
     if sinkage is None:
         table = _soil_table(terrain)

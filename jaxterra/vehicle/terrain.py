@@ -40,7 +40,7 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from .._math import safe_sqrt
+from .._math import atan2, safe_sqrt
 from ..contact.geometry import entry_angle
 from ..contact.miszklevitz import VEHICLE_RULE, LocalTerrain, patch_forces, reload_modulus
 from ..soil import Soil, check_range, is_concrete
@@ -227,7 +227,7 @@ def local_terrain(terrain: Terrain, table, current, hub_x, hub_z, radius):
     i_p, t_p = _locate(terrain, hub_x + 0.3 * r)
     zo_m = _interp(orig, i_m, t_m)
     zo_p = _interp(orig, i_p, t_p)
-    slope_o = jnp.arctan2(zo_p - zo_m, 0.6 * r)
+    slope_o = atan2(zo_p - zo_m, 0.6 * r)
     zo = 0.5 * (zo_m + zo_p)
     # entry point on the original line (as in wheel_soil_forces) for the rut depth ahead
     cg = jnp.cos(slope_o)
@@ -243,7 +243,7 @@ def local_terrain(terrain: Terrain, table, current, hub_x, hub_z, radius):
     i2, t2 = _locate(terrain, x2)
     zc1 = _interp(current, i1, t1)
     zc2 = _interp(current, i2, t2)
-    slope_c = jnp.arctan2(zc1 - zc2, x1 - x2)
+    slope_c = atan2(zc1 - zc2, x1 - x2)
     i_h, t_h = _locate(terrain, hub_x)
     soil = soil_at(table, i_h, t_h)
     lt = LocalTerrain(x=x1, original_height=zo + jnp.tan(slope_o) * (x1 - hub_x),
@@ -291,7 +291,7 @@ def wheel_contact(terrain: Terrain, table, current, gear, hub, velocity, spin, p
     rise, run, zo = ground_slope(terrain, hub_x, r)
     length = jnp.sqrt(rise * rise + run * run)
     cg, sg = run / length, rise / length
-    tg = jnp.arctan2(rise, run)
+    tg = atan2(rise, run)
     sink = r - (hub_z - zo) * cg                   # the rim's lowest point below the chord
     hs = jnp.clip(sink / (2.0 * r), 0.0, 1.0)
     a_o = entry_angle(r, sink)
@@ -306,7 +306,7 @@ def wheel_contact(terrain: Terrain, table, current, gear, hub, velocity, spin, p
     rut_ahead = jnp.maximum(_interp(terrain.original, i[0], t[0]) - zc[0], 0.0)
     dzc, dxc = zc[1] - zc[2], xs[1] - xs[2]
     lc = jnp.sqrt(dzc * dzc + dxc * dxc)
-    tc = jnp.arctan2(dzc, dxc)
+    tc = atan2(dzc, dxc)
     # the current line's height at the hub, and the rim's penetration below it
     exit_pen = r - (hub_z - zc[1] - dzc / dxc * (hub_x - xs[1])) * (dxc / lc)
     psi2 = tc - half_pi - entry_angle(r, exit_pen)
@@ -318,7 +318,7 @@ def wheel_contact(terrain: Terrain, table, current, gear, hub, velocity, spin, p
 
 
 def press(terrain: Terrain, table, current, hub_old, hub_new, gear, slope=0.0, *,
-          window: int = UPDATE_WINDOW):
+          window: int = UPDATE_WINDOW, slope_cs=None):
     """The current profile after a wheel moved from ``hub_old`` to ``hub_new`` in one step.
 
     Every node that the rim's lowest point x_b = x_h + r sin(slope) passed during the step
@@ -339,6 +339,7 @@ def press(terrain: Terrain, table, current, hub_old, hub_new, gear, slope=0.0, *
     gear : the wheel (radius, width; a tire's limit pressure), fields broadcasting with them
     slope : local slope of the original profile [rad]
     window : static number of nodes a wheel may pass in one step
+    slope_cs : (cos, sin) of the slope, used in place of ``slope`` if given
 
     Returns
     -------
@@ -346,7 +347,7 @@ def press(terrain: Terrain, table, current, hub_old, hub_new, gear, slope=0.0, *
     """
     n = terrain.size
     r = gear.radius
-    sn, cs = jnp.sin(slope), jnp.cos(slope)
+    cs, sn = (jnp.cos(slope), jnp.sin(slope)) if slope_cs is None else slope_cs
     xb0, zb0 = hub_old[0] + r * sn, hub_old[1] - r * cs
     xb1, zb1 = hub_new[0] + r * sn, hub_new[1] - r * cs
     first = jnp.floor((xb0 - terrain.start) / terrain.spacing).astype(jnp.int32) + 1
