@@ -104,3 +104,31 @@ def test_float32_entry_angle_holds_float32_accuracy():
     assert th.dtype == np.float32
     np.testing.assert_allclose(th, want, rtol=4e-7, atol=2e-7)
 
+
+
+def test_float32_cos_sin_hold_float32_accuracy_after_range_reduction():
+    from jaxterra.contact.geometry import cos_sin
+    x = np.concatenate([np.linspace(-100.0, 100.0, 200001), np.geomspace(1e-7, 1.0, 300),
+                        [math.pi, -math.pi, 0.5 * math.pi, 0.0]]).astype(np.float32)
+    c, s = (np.asarray(v) for v in cos_sin(jnp.asarray(x)))
+    assert c.dtype == np.float32 and s.dtype == np.float32
+    xd = x.astype(float)
+    # absolute: about 3 ulp of pi where the reduced angle nears +-pi (sin = x - xms cancels)
+    assert np.max(np.abs(c - np.cos(xd))) < 8e-7 and np.max(np.abs(s - np.sin(xd))) < 8e-7
+    small = np.abs(xd) < 1.0  # sin keeps its relative accuracy at small angles
+    np.testing.assert_allclose(s[small], np.sin(xd[small]), rtol=5e-7, atol=0)
+    # derivatives (-sin, cos), by the identities of vers_xms
+    pts = jnp.asarray([-7.0, -1.0, 0.0, 1e-3, 2.5, 40.0], jnp.float32)
+    dc = jax.vmap(jax.grad(lambda t: cos_sin(t)[0]))(pts)
+    ds = jax.vmap(jax.grad(lambda t: cos_sin(t)[1]))(pts)
+    np.testing.assert_allclose(np.asarray(dc), -np.sin(np.asarray(pts, float)), atol=5e-7)
+    np.testing.assert_allclose(np.asarray(ds), np.cos(np.asarray(pts, float)), atol=5e-7)
+
+
+@pytest.mark.usefixtures("x64")
+def test_float64_cos_sin_are_numpys():
+    from jaxterra.contact.geometry import cos_sin
+    x = np.linspace(-50, 50, 1001)
+    c, s = cos_sin(jnp.asarray(x))
+    np.testing.assert_array_equal(np.asarray(c), np.asarray(jnp.cos(jnp.asarray(x))))
+    np.testing.assert_array_equal(np.asarray(s), np.asarray(jnp.sin(jnp.asarray(x))))

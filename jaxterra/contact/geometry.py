@@ -13,7 +13,7 @@ import jax.numpy as jnp
 
 from .._math import atan2, safe_div
 
-__all__ = ["entry_angle", "rear_to_front", "front_to_rear", "vers_xms"]
+__all__ = ["entry_angle", "rear_to_front", "front_to_rear", "vers_xms", "cos_sin"]
 
 
 def entry_angle(radius, sinkage):
@@ -89,3 +89,28 @@ def _vers_xms_jvp(primals, tangents):
     (x,), (dx,) = primals, tangents
     vers, xms = vers_xms(x)
     return (vers, xms), ((x - xms) * dx, vers * dx)
+
+
+#: 2 pi in two parts for the range reduction of :func:`cos_sin` (Cody and Waite): the first has
+#: 9 significant bits, so k times it is exact in float32 for |k| < 2^15
+_TWO_PI_HI, _TWO_PI_LO = 6.28125, 2.0 * math.pi - 6.28125
+
+
+def cos_sin(x):
+    """(cos x, sin x) of any angle x [rad]; in float32 from :func:`vers_xms` after reducing x to
+    [-pi, pi] (cos = 1 - vers, sin = x - xms), in float64 ``jnp.cos`` and ``jnp.sin``.
+
+    XLA's CPU ``sin`` and ``cos`` in float32 are not vectorised where they stand alone: 5 ns per
+    element for the pair on 1,000-element arrays, 9.6 ns on 1e6 (2-core AVX2 machine), against
+    0.5 ns for the polynomials. Within 8e-7 of the float64 values for |x| <= 100 (about 3 ulp of
+    pi, where the reduced angle nears +-pi and x - xms cancels), and sin keeps
+    its relative accuracy at small angles (tests/test_geometry.py); the derivative is that of
+    :func:`vers_xms`.
+    """
+    x = jnp.asarray(x)
+    if jnp.result_type(x) != jnp.float32:
+        return jnp.cos(x), jnp.sin(x)
+    k = jnp.round(x * (0.5 / math.pi))
+    r = (x - k * _TWO_PI_HI) - k * _TWO_PI_LO
+    vers, xms = vers_xms(r)
+    return 1.0 - vers, r - xms

@@ -96,9 +96,9 @@ import jax.numpy as jnp
 from .._math import safe_sqrt
 from .._pytree import pytree_dataclass
 from ..forces import WheelForces
-from ..quadrature import Rule, gauss_legendre
+from ..quadrature import Rule, gauss_legendre, map_nodes, sum_over_nodes
 from .base import ContactModel
-from .geometry import entry_angle
+from .geometry import cos_sin, entry_angle, vers_xms
 
 __all__ = [
     "Miszklevitz",
@@ -201,11 +201,6 @@ class ContactForces:
     flat_zone: Any
 
 
-def _ex(a):
-    """``a[..., None]``: a trailing axis for the quadrature nodes."""
-    return jnp.asarray(a)[..., None]
-
-
 def _is_tire(gear) -> bool:
     return hasattr(gear, "inflation_pressure")
 
@@ -247,14 +242,6 @@ def parabola_normal_force(sigma_max, entry_angle, exit_angle, radius, width):
         return (2.0 * A * p + B) * jnp.sin(p) + 2.0 * A * jnp.cos(p)
 
     return (-width * radius * (icos(p1) - icos(p2)), -width * radius * (isin(p1) - isin(p2)))
-
-
-def _pieces(rule: Rule, t_breaks):
-    """Nodes and weights of ``rule`` on [t_a, t_b] for each break pair (``Rule.points``),
-    concatenated on a trailing axis: shape (..., pieces * size)."""
-    pts = [rule.points(lo, hi) for lo, hi in t_breaks]
-    return (jnp.concatenate([t for t, _ in pts], axis=-1),
-            jnp.concatenate([w for _, w in pts], axis=-1))
 
 
 def _symmetric(rule: Rule) -> bool:
@@ -325,10 +312,10 @@ def patch_forces(gear, soil, psi1, psi2, a_o, c1, s1, sinkage, exit_penetration,
     r, b = gear.radius, gear.width
     h = jnp.maximum(psi1 - psi2, 0.0)
     psi0 = psi1 - 0.5 * h
-    c0, s0 = jnp.cos(psi0), jnp.sin(psi0)
+    c0, s0 = cos_sin(psi0)
     # Peak stress at the patch centre (eqs. 44, 48), capped by elastic reloading of a rut:
     # z_m = r [sin(theta_G - psi0) - sin(theta_G - psi1)] = r [cos(a_o - h/2) - cos a_o].
-    z_m = 2.0 * r * jnp.sin(a_o - 0.25 * h) * jnp.sin(0.25 * h)
+    z_m = 2.0 * r * cos_sin(a_o - 0.25 * h)[1] * cos_sin(0.25 * h)[1]
     wr = spin * r
     speed = jnp.sqrt(vx * vx + vz * vz + speed_eps * speed_eps)
     D = jnp.maximum(jnp.abs(wr), speed)
@@ -350,31 +337,40 @@ def patch_forces(gear, soil, psi1, psi2, a_o, c1, s1, sinkage, exit_penetration,
     else:
         breaks = [(zero, zero + 1.0)]
     symmetric = _symmetric(rule)
-    hh = h[..., None]
-    c0_, s0_, c1_, s1_ = _ex(c0), _ex(s0), _ex(c1), _ex(s1)
-    wr_, vx_, vz_, D_, r_ = _ex(wr), _ex(vx), _ex(vz), _ex(D), _ex(r)
-    soil_ = jax.tree_util.tree_map(_ex, soil)  # soil values against the trailing node axis
+    nodes, weights = rule.node_array(sigma_max.dtype), rule.weight_array(sigma_max.dtype)
 
-    def at_nodes(t):  # cos, sin of psi - psi0 at t (psi = psi1 - h t); j there (eq. 49)
-        # every node's own cos and sin: mirroring half of them about the patch centre
-        # (a symmetric rule's u is odd in the node index) costs two concatenates, which took
-        # longer than the trigonometry they save in the vehicle's step
-        u = hh * (0.5 - t)
-        cu, su = jnp.cos(u), jnp.sin(u)
-        cos_p, sin_p = c0_ * cu - s0_ * su, s0_ * cu + c0_ * su
-        j = r_ * (wr_ * hh * t + vx_ * (cos_p - c1_) + vz_ * (sin_p - s1_)) / D_
+    def at(t):  # cos, sin of psi - psi0 at t (psi = psi1 - h t); j there (eq. 49)
+        u = h * (0.5 - t)
+        vers, xms = vers_xms(u)  # |u| <= pi / 2
+        cu, su = 1.0 - vers, u - xms
+        cos_p, sin_p = c0 * cu - s0 * su, s0 * cu + c0 * su
+        j = r * (wr * t * h + vx * (cos_p - c1) + vz * (sin_p - s1)) / D
         return cu, su, j
 
-    t, w = _pieces(rule, breaks)
-    cu, su, j = at_nodes(t)
-    shape = t * (1.0 - t) * 4.0  # sigma / sigma_max
-    tau = soil.shear(soil_, sigma_max[..., None] * shape, j)
-    wh = w * hh  # weights in psi
-    # integrals over psi of tau (cos, sin)(psi - psi0), tau, and shape (cos, sin)(psi - psi0);
-    # the sine moment of a symmetric shape vanishes
-    tc_, ts_, t1 = (jnp.sum(wh * tau * v, -1) for v in (cu, su, 1.0))
-    gc = jnp.sum(wh * shape * cu, -1)
-    gs = zero if symmetric else jnp.sum(wh * shape * su, -1)
+    def body(k, acc):
+        # node k of every piece, on the wheels' own shape: the per-wheel values above are
+        # loop-invariant, computed once (on a trailing node axis XLA fused their whole
+        # computation into each per-node kernel and repeated it at every node)
+        terms = None
+        for lo, hi in breaks:
+            t, w = map_nodes(lo, hi - lo, nodes[k], weights[k])
+            cu, su, j = at(t)
+            shape = t * (1.0 - t) * 4.0  # sigma / sigma_max
+            tau = soil.shear(soil, sigma_max * shape, j)
+            wh = w * h  # weight in psi
+            # integrals over psi of tau (cos, sin)(psi - psi0), tau, shape (cos, sin)(psi - psi0);
+            # the sine moment of a symmetric shape vanishes
+            piece = (wh * tau * cu, wh * tau * su, wh * tau, wh * shape * cu) \
+                + (() if symmetric else (wh * shape * su,))
+            terms = piece if terms is None else tuple(a + v for a, v in zip(terms, piece))
+        if tire:  # the flat zone's shear under sigma = P' (below)
+            tz, wz = map_nodes(t_a, t_b - t_a, nodes[k], weights[k])
+            terms = terms + (wz * h * soil.shear(soil, p_lim, at(tz)[2]),)
+        return terms if acc is None else tuple(a + v for a, v in zip(acc, terms))
+
+    sums = sum_over_nodes(body, rule.size)
+    tc_, ts_, t1, gc = sums[:4]
+    gs = zero if symmetric else sums[4]
     tau_sin, tau_cos = s0 * tc_ + c0 * ts_, c0 * tc_ - s0 * ts_
     br = b * r
     fx = -br * (sigma_max * (c0 * gc - s0 * gs) + tau_sin)
@@ -386,9 +382,7 @@ def patch_forces(gear, soil, psi1, psi2, a_o, c1, s1, sinkage, exit_penetration,
         # Flat zone (eqs. 67-69, 81-86): uniform P' on the chord; shear with sigma = P'.
         zone = q * h
         fn = 2.0 * br * p_lim * jnp.sin(0.5 * zone)
-        tz, wz = _pieces(rule, [(t_a, t_b)])
-        tauz = soil.shear(soil_, _ex(p_lim), at_nodes(tz)[2])
-        integral = jnp.sum(wz * hh * tauz, axis=-1)  # ∫ tau dpsi over the zone
+        integral = sums[-1]  # ∫ tau dpsi over the zone
         # 2 sin(zone/2) / zone, finite at zone = 0 (jnp.sinc is gradient-safe at 0).
         chord_ratio = jnp.sinc(zone / (2.0 * math.pi))
         ft = br * chord_ratio * integral

@@ -60,6 +60,7 @@ from typing import Any
 import jax
 import jax.numpy as jnp
 
+from ..contact.geometry import cos_sin
 from ..contact.miszklevitz import VEHICLE_RULE
 from .params import GRAVITY, Vehicle
 from .powertrain import total_ratio, wheel_torque
@@ -127,7 +128,7 @@ class Diagnostics:
 
 def hub_positions(vehicle: Vehicle, state: VehicleState):
     """Axle positions and velocities in inertial axes: (px, pz, vx, vz), each (2,) [m, m/s]."""
-    return _hubs(vehicle, state, jnp.cos(state.pitch), jnp.sin(state.pitch))
+    return _hubs(vehicle, state, *cos_sin(state.pitch))
 
 
 def _hubs(vehicle, state, c, s):
@@ -225,7 +226,7 @@ def derivatives(vehicle: Vehicle, terrain: Terrain, table, current, gear, thrott
     state : :class:`VehicleState`
     rule : static quadrature rule for the wheel-soil integrals
     """
-    c, s = jnp.cos(state.pitch), jnp.sin(state.pitch)
+    c, s = cos_sin(state.pitch)
     a = jnp.asarray(vehicle.axle_x)
     e = jnp.asarray(vehicle.axle_z) + state.wheel_heave
     _, _, hvx, hvz = _hubs(vehicle, state, c, s)
