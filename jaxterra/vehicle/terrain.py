@@ -154,8 +154,14 @@ def _locate(terrain: Terrain, x):
 
 
 def _interp(values, i, t):
-    """Linear interpolation of (N,) values at (index, fraction) (extrapolates at the ends)."""
-    return values[i] * (1.0 - t) + values[i + 1] * t
+    """Linear interpolation of (N,) values at (index, fraction) (extrapolates at the ends).
+
+    Written as a sum over the two neighbours so that it compiles to a small reduction of its
+    own: an XLA gather fused into the large per-wheel kernel that consumes it kept that
+    kernel from being vectorised (92 ns per wheel).
+    """
+    pair = values[i[..., None] + jnp.arange(2)]
+    return jnp.sum(pair * jnp.stack([1.0 - t, t], axis=-1), axis=-1)
 
 
 @jax.tree_util.register_dataclass
