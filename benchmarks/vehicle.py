@@ -50,12 +50,15 @@ def jax_rate(batch: int, n_steps: int, method: str):
     compiled = f.lower(kphi).compile()
     t1 = time.perf_counter()
     jax.block_until_ready(compiled(kphi))          # warm-up
-    t2 = time.perf_counter()
-    out = compiled(kphi)
-    jax.block_until_ready(out)
-    t3 = time.perf_counter()
+    runs = []
+    for _ in range(2):  # the better of two calls: this shared machine's speed drifts
+        t2 = time.perf_counter()
+        out = compiled(kphi)
+        jax.block_until_ready(out)
+        runs.append(time.perf_counter() - t2)
+    run_s = min(runs)
     return {"batch": batch, "steps": n_steps, "method": method, "compile_s": t1 - t0,
-            "run_s": t3 - t2, "vehicle_steps_per_s": batch * n_steps / (t3 - t2),
+            "run_s": run_s, "vehicle_steps_per_s": batch * n_steps / run_s,
             "finite": bool(np.all(np.isfinite(np.asarray(out[0]))))}
 
 
