@@ -11,7 +11,7 @@ import math
 import jax.numpy as jnp
 
 __all__ = ["safe_pow", "pos_pow", "safe_sqrt", "safe_arccos", "safe_log", "safe_exp", "safe_div",
-           "atan2"]
+           "atan2", "horner"]
 
 
 def safe_pow(x, n):
@@ -74,13 +74,21 @@ _ATAN_COEFFS = (0.999999335647318, -0.33329860911008447, 0.1994656631607496,
                 0.02186291032120591, -0.00405455078649454)
 
 
+def horner(coeffs, x):
+    """coeffs[0] + coeffs[1] x + coeffs[2] x^2 + ... (Horner's scheme; ``coeffs`` static)."""
+    acc = coeffs[-1]
+    for c in reversed(coeffs[:-1]):
+        acc = acc * x + c
+    return acc
+
+
 def atan2(y, x):
     """The angle of (x, y) [rad], in (-pi, pi]: ``jnp.arctan2`` in float64; in float32 one
     division and a polynomial (:data:`_ATAN_COEFFS`, within 3.1e-7 rad of the float64 value).
 
-    XLA's CPU ``atan2`` is about three times the cost of the polynomial per element in float32
-    and is not fused with its neighbours; the vehicle's contact evaluates four per wheel and
-    step. The octant is reduced by swapping so that |y / x| <= 1 (atan(u) = sign(u) pi/2 -
+    XLA's CPU ``atan2`` in float32 is not vectorised: 22-25 ns per element on a 2-core AVX2
+    machine, against 0.7 ns for the polynomial; the vehicle's contact evaluates four per wheel
+    and evaluation. The octant is reduced by swapping so that |y / x| <= 1 (atan(u) = sign(u) pi/2 -
     atan(1/u)); the value and its gradient are smooth through y = 0. atan2(0, 0) = 0, like
     ``jnp.arctan2``; its gradient there is 0.
     """
@@ -91,10 +99,6 @@ def atan2(y, x):
     num = jnp.where(swap, x, y)
     den = jnp.where(swap, y, x)
     v = num / jnp.where(den == 0, 1.0, den)
-    v2 = v * v
-    p = _ATAN_COEFFS[-1]
-    for c in reversed(_ATAN_COEFFS[:-1]):
-        p = p * v2 + c
-    r = v * p
+    r = v * horner(_ATAN_COEFFS, v * v)
     half = jnp.where(y >= 0, 0.5 * math.pi, -0.5 * math.pi)
     return jnp.where(swap, half - r, jnp.where(x < 0, r + 2.0 * half, r))

@@ -11,7 +11,7 @@ import math
 import jax
 import jax.numpy as jnp
 
-from .._math import atan2, safe_div
+from .._math import atan2, horner, safe_div
 
 __all__ = ["entry_angle", "rear_to_front", "front_to_rear", "vers_xms", "cos_sin"]
 
@@ -31,13 +31,6 @@ def entry_angle(radius, sinkage):
     hs = jnp.where(inside, h, 0.25)
     angle = 2.0 * atan2(jnp.sqrt(hs), jnp.sqrt(1.0 - hs))  # 2 arcsin(sqrt(h))
     return jnp.where(inside, angle, jnp.where(h >= 1, math.pi, 0.0))
-
-
-def _horner(coeffs, x2):
-    acc = coeffs[-1]
-    for c in reversed(coeffs[:-1]):
-        acc = acc * x2 + c
-    return acc
 
 
 def rear_to_front(theta, theta1, theta_m, theta2):
@@ -80,8 +73,8 @@ def vers_xms(x):
     x2 = x * x
     if jnp.result_type(x) == jnp.float64:
         h = jnp.sin(0.5 * x)
-        return 2.0 * h * h, x * x2 * _horner(_XMS_COEFFS_64, x2)
-    return x2 * _horner(_VERS_COEFFS, x2), x * x2 * _horner(_XMS_COEFFS, x2)
+        return 2.0 * h * h, x * x2 * horner(_XMS_COEFFS_64, x2)
+    return x2 * horner(_VERS_COEFFS, x2), x * x2 * horner(_XMS_COEFFS, x2)
 
 
 @vers_xms.defjvp

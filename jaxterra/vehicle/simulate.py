@@ -40,7 +40,7 @@ from .dynamics import Diagnostics, VehicleState, derivatives, hub_positions
 from .integrators import METHODS, hamming_init, hamming_step, rk4_step
 from .params import Vehicle
 from .powertrain import shift_gear
-from .terrain import Terrain, _locate, _soil_table, ground_slope, press
+from .terrain import Terrain, _chord_cos_sin, _locate, _soil_table, ground_slope, press
 
 __all__ = ["Trajectory", "simulate", "rest_state"]
 
@@ -102,8 +102,7 @@ def _step_fn(vehicle, terrain, table, throttle, rule, method, fixed_gear):
         px, pz, _, _ = hub_positions(vehicle, y_new)
         r = jnp.stack([front.radius, rear.radius])
         rise, run, _ = ground_slope(terrain, px, r)
-        length = jnp.sqrt(rise * rise + run * run)
-        cs, sn = run / length, rise / length  # of the chord's slope, no arctangent
+        cs, sn = _chord_cos_sin(rise, run)
         if same:  # both wheels at once (a scatter-min: the same as front, then rear)
             return press(terrain, table, current, (px0, pz0), (px, pz), stacked,
                          slope_cs=(cs, sn))

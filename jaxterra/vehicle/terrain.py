@@ -270,6 +270,12 @@ def ground_slope(terrain: Terrain, hub_x, radius):
     return z[1] - z[0], 0.6 * r, 0.5 * (z[0] + z[1])
 
 
+def _chord_cos_sin(rise, run):
+    """(cos, sin) of the slope of a chord (rise, run) [m], without an arctangent."""
+    length = jnp.sqrt(rise * rise + run * run)
+    return run / length, rise / length
+
+
 def wheel_contact(terrain: Terrain, table, current, gear, hub, velocity, spin, pitch_cs, *,
                   rule=VEHICLE_RULE):
     """Soil forces on the wheels at hubs (x_h, z_h) over the terrain, and their ground slope.
@@ -295,8 +301,7 @@ def wheel_contact(terrain: Terrain, table, current, gear, hub, velocity, spin, p
     r = gear.radius
     half_pi = 0.5 * math.pi
     rise, run, zo = ground_slope(terrain, hub_x, r)
-    length = jnp.sqrt(rise * rise + run * run)
-    cg, sg = run / length, rise / length
+    cg, sg = _chord_cos_sin(rise, run)
     tg = atan2(rise, run)
     sink = r - (hub_z - zo) * cg                   # the rim's lowest point below the chord
     hs = jnp.clip(sink / (2.0 * r), 0.0, 1.0)
