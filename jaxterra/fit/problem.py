@@ -60,6 +60,8 @@ class SteadyModel:
     ``lateral_force`` where it has one."""
 
     options: tuple = ()
+    #: ``steady_state`` broadcasts: a group of tests is evaluated in one call (no ``vmap``)
+    broadcasts = True
 
     def __call__(self, params, test: MeasuredTest) -> Prediction:
         from ..steady import steady_state  # looked up at call time (tests replace it)
@@ -235,6 +237,23 @@ def _call_model(model, obj, test, quantities=()):
                       lateral_force=jnp.broadcast_to(jnp.asarray(lat), shape))
 
 
+def _broadcast_group(model, group):
+    """A group of tests (leading axis G) as one test whose arrays broadcast, for a model that
+    broadcasts (``model.broadcasts``): the gear's per-test scalars (G,) as (G, 1) against the
+    readings' (G, S), so the model is traced once with no batching pass over the tests (the
+    loop of the six-parameter fit of ``benchmarks/fit.py``, four tests in one group: traced in
+    1.5 s instead of 2.7-3.1 s on one core). None (map the model over the tests) for other
+    models or gear leaves of other shapes."""
+    if not getattr(model, "broadcasts", False):
+        return None
+    g = jnp.shape(group.slip)[0]
+    leaves = jax.tree_util.tree_leaves(group.gear)
+    if not all(jnp.shape(x) == (g,) for x in leaves):
+        return None
+    gear = jax.tree_util.tree_map(lambda x: x[:, None], group.gear)
+    return dataclasses.replace(group, gear=gear)
+
+
 def _parts(problem, u, tests, base):
     """Per-quantity lists of (scaled residual, scaled measurement, mask, R^2 factor, trial id)
     and model statuses; ``u = None``: no model evaluation (the residual slot holds the
@@ -244,8 +263,12 @@ def _parts(problem, u, tests, base):
     statuses = []
     for t in tests:  # groups of tests with a leading axis (one model trace per group)
         if obj is not None:
-            pred = jax.vmap(_call_model, in_axes=(None, None, 0, None))(
-                problem.model, obj, t, problem.quantities)
+            flat = _broadcast_group(problem.model, t)
+            if flat is not None:
+                pred = _call_model(problem.model, obj, flat, problem.quantities)
+            else:
+                pred = jax.vmap(_call_model, in_axes=(None, None, 0, None))(
+                    problem.model, obj, t, problem.quantities)
             statuses.append(pred.status)
         for q, w in zip(problem.quantities, problem.weights):
             meas = getattr(t, q)

@@ -28,6 +28,7 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
+from .._xla import fast_compile_options
 from ..status import CONVERGED, DIVERGED, INTERRUPTED, ITERATION_LIMIT
 from .problem import _residuals, _value_and_jac
 from .result import FitResult, _finalize
@@ -146,16 +147,31 @@ def _opt_step(problem, method, lr, s: _OptState, tests, base) -> _OptState:
 
 
 # ----------------------------------------------------------------------------- compiled chunks
-#: XLA options of a program that runs once per fit
-_ONE_SHOT = {"xla_backend_optimization_level": 0}
-#: A fit whose iterations are cheap compiles its loop with :data:`_ONE_SHOT` as well. Measured
-#: on the six-parameter fit of ``benchmarks/fit.py`` (four curves, 20 readings, float64, 2-core
-#: CPU), compiled side by side in one process: one start, the loop compiles in 3.0-3.5 s
-#: instead of 3.9-4.5 s and an iteration takes 2.0-2.9 ms instead of 1.1-1.2 ms; 16 starts,
-#: 3.0 s instead of 7.6 s, 22 ms instead of 20 ms; 128 starts, 3.2 s instead of 5.2 s, 177 ms
-#: instead of 106 ms. About 30 us are lost per reading, start and iteration, so the loop is
+def _over_starts(f, in_axes):
+    """``f`` mapped over the leading (starts) axis of its first argument: ``vmap``, or with a
+    single start that axis squeezed off and put back, so the model is not traced through one
+    more batching pass for nothing (tracing the loop of the one-start six-parameter fit of
+    ``benchmarks/fit.py``: 3.3-3.9 s -> 2.7-3.1 s on one core)."""
+    mapped = jax.vmap(f, in_axes=in_axes)
+
+    @functools.wraps(f)
+    def g(x, *rest):
+        if jax.tree_util.tree_leaves(x)[0].shape[0] != 1:
+            return mapped(x, *rest)
+        one = jax.tree_util.tree_map(lambda a: a[0], x)
+        return jax.tree_util.tree_map(lambda a: a[None], f(one, *rest))
+    return g
+
+
+#: A fit whose iterations are cheap compiles its loop with
+#: :func:`jaxterra._xla.fast_compile_options` (LLVM's optimisations and XLA:CPU's MLIR fusion
+#: emitters off). Measured on the six-parameter fit of ``benchmarks/fit.py`` (four curves, 20
+#: readings, float64, one core of a 2-core CPU), the loop compiled in separate runs: one start,
+#: 4.6-5.7 s with XLA's defaults, 2.1-2.3 s with them, an iteration 1.3 ms against 1.4-1.5 ms;
+#: 16 starts, 4.6 s against 2.3 s, 18 ms against 20 ms; 128 starts, 8.8 s against 2.3 s, 90 ms
+#: against 171 ms. About 30 us are lost per reading, start and iteration, so the loop is
 #: compiled fast where readings x starts x ``max_iter`` stay under this budget (under 1 s lost
-#: at worst, for the 1-4 s saved).
+#: at worst, for the 2-6 s saved).
 _FAST_COMPILE_BUDGET = 32_000
 
 
@@ -194,18 +210,18 @@ def _compiled(problem, method, lr, batched, fast=False):
         fields = _finalize(problem, u, r, J, nf, u_start, tests, base)
         return dict(fields, start_values=problem.to_x(u_start))
 
-    init_v = jax.vmap(init, in_axes=(0, None, None))
-    run_v = jax.vmap(run, in_axes=(0, None, None, None))
+    init_v = _over_starts(init, in_axes=(0, None, None))
+    run_v = _over_starts(run, in_axes=(0, None, None, None))
     fin_v = fin
     if batched:
         init_v = jax.vmap(init_v, in_axes=(0, 0, 0))
         run_v = jax.vmap(run_v, in_axes=(0, 0, 0, None))
         fin_v = jax.vmap(fin, in_axes=(0, 0, 0, 0))
-    # fin runs once per fit on matrices of the parameters' size: compiled for compile time
-    # (0.5 -> 0.2 s for a six-parameter fit), its run time is negligible either way
-    run_options = _ONE_SHOT if fast else None
-    return (jax.jit(init_v), jax.jit(run_v, compiler_options=run_options),
-            jax.jit(fin_v, compiler_options=_ONE_SHOT))
+    # fin runs once per fit on matrices of the parameters' size: compiled for compile time,
+    # its run time is negligible either way
+    one_shot = fast_compile_options()
+    return (jax.jit(init_v), jax.jit(run_v, compiler_options=one_shot if fast else None),
+            jax.jit(fin_v, compiler_options=one_shot))
 
 
 # ----------------------------------------------------------------------------- the run
