@@ -426,6 +426,50 @@ def test_residual_function_inside_a_jit():
     assert float(jnp.max(jnp.abs(r(u)))) > 1e-3  # the start is not the truth
 
 
+def test_broadcast_group_matches_the_mapped_model(monkeypatch):
+    """The default model evaluates a group of tests in one broadcast call; mapping it over the
+    tests (a model that does not broadcast) gives the same residuals and Jacobian."""
+    slips = np.array([0.1, 0.3, 0.5])
+    tests = [MeasuredTest(slip=slips, drawbar_pull=np.array([100.0, 300.0, 400.0]),
+                          sinkage=np.array([0.02, 0.03, 0.04]),
+                          torque=np.array([90.0, 150.0, 200.0]), load=w,
+                          gear=RigidWheel(radius=0.3, width=b))
+             for b, w in ((0.1, 1500.0), (0.25, 4000.0))]
+    group = jfit.problem._group(tests, 0)[0]
+    model = jfit.problem.steady_model()
+    flat = jfit.problem._broadcast_group(model, group)
+    assert np.shape(flat.gear.width) == (2, 1) and np.shape(flat.slip) == (2, 3)
+    out = []
+    for broadcasts in (True, False):
+        monkeypatch.setattr(jfit.problem.SteadyModel, "broadcasts", broadcasts)
+        r, to_u, _ = jfit.residual_function(tests, ("phi", "K"), start=TRUTH)
+        u = to_u(jnp.asarray([0.5, 0.02]))
+        out.append((r(u), jax.jacfwd(r)(u)))
+    assert jfit.problem._broadcast_group(model, group) is None  # broadcasts off: mapped
+    np.testing.assert_allclose(out[0][0], out[1][0], rtol=1e-12, atol=1e-15)
+    np.testing.assert_allclose(out[0][1], out[1][1], rtol=1e-10, atol=1e-13)
+    assert float(jnp.max(jnp.abs(out[0][0]))) > 1e-3  # not a trivial residual
+    # a gear leaf that is not one scalar per test is mapped, not broadcast
+    monkeypatch.setattr(jfit.problem.SteadyModel, "broadcasts", True)
+    odd = dataclasses.replace(group, gear=Plate(width=np.ones((2, 4)), length=np.ones(2),
+                                                radius=np.ones(2)))
+    assert jfit.problem._broadcast_group(model, odd) is None
+
+
+def test_fast_compile_options_leave_out_what_jaxlib_does_not_know(monkeypatch):
+    from jaxterra import _xla
+
+    known = _xla.fast_compile_options()
+    assert set(known) <= {name for name, _ in _xla._FAST}
+    assert known.get("xla_backend_optimization_level") == 0  # in every supported jaxlib
+    monkeypatch.setattr(_xla, "_FAST", _xla._FAST + (("xla_no_such_option_here", 1),))
+    _xla.fast_compile_options.cache_clear()
+    try:
+        assert _xla.fast_compile_options() == known
+    finally:
+        _xla.fast_compile_options.cache_clear()
+
+
 def test_law_objects_and_law_parameter_names_are_checked():
     tests = law_tests()
     with pytest.raises(ValueError, match="is a Stiffening, not a number.*pressure_sinkage.m"):
