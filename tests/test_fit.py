@@ -426,34 +426,53 @@ def test_residual_function_inside_a_jit():
     assert float(jnp.max(jnp.abs(r(u)))) > 1e-3  # the start is not the truth
 
 
-def test_broadcast_group_matches_the_mapped_model(monkeypatch):
-    """The default model evaluates a group of tests in one broadcast call; mapping it over the
-    tests (a model that does not broadcast) gives the same residuals and Jacobian."""
-    slips = np.array([0.1, 0.3, 0.5])
-    tests = [MeasuredTest(slip=slips, drawbar_pull=np.array([100.0, 300.0, 400.0]),
-                          sinkage=np.array([0.02, 0.03, 0.04]),
-                          torque=np.array([90.0, 150.0, 200.0]), load=w,
-                          gear=RigidWheel(radius=0.3, width=b))
-             for b, w in ((0.1, 1500.0), (0.25, 4000.0))]
+@dataclasses.dataclass(frozen=True)
+class _BroadcastTrack:
+    """track_model, declared to broadcast over a group of tests (as the default model does)."""
+
+    broadcasts: bool = True
+
+    def __call__(self, soil, t):
+        return track_model(soil, t)
+
+
+def test_broadcast_group_matches_the_mapped_model():
+    """A model that broadcasts evaluates a group of tests in one call; mapping it over the tests
+    gives the same residuals and Jacobian. The default model broadcasts, and its residuals
+    match too."""
+    tests = make_tests(noise=0.01)
     group = jfit.problem._group(tests, 0)[0]
-    model = jfit.problem.steady_model()
-    flat = jfit.problem._broadcast_group(model, group)
-    assert np.shape(flat.gear.width) == (2, 1) and np.shape(flat.slip) == (2, 3)
+    flat = jfit.problem._broadcast_group(_BroadcastTrack(), group)
+    assert np.shape(flat.gear.width) == (4, 1) and np.shape(flat.slip) == (4, len(SLIPS))
+    assert jfit.problem._broadcast_group(_BroadcastTrack(False), group) is None
     out = []
-    for broadcasts in (True, False):
-        monkeypatch.setattr(jfit.problem.SteadyModel, "broadcasts", broadcasts)
-        r, to_u, _ = jfit.residual_function(tests, ("phi", "K"), start=TRUTH)
-        u = to_u(jnp.asarray([0.5, 0.02]))
-        out.append((r(u), jax.jacfwd(r)(u)))
-    assert jfit.problem._broadcast_group(model, group) is None  # broadcasts off: mapped
+    for model in (_BroadcastTrack(True), _BroadcastTrack(False)):
+        r, to_u, _ = jfit.residual_function(tests, NAMES, start=START, model=model)
+        u = to_u(jnp.asarray([getattr(START, n) for n in NAMES]))
+        out.append(jax.jit(lambda u: (r(u), jax.jacfwd(r)(u)))(u))  # noqa: B023
     np.testing.assert_allclose(out[0][0], out[1][0], rtol=1e-12, atol=1e-15)
-    np.testing.assert_allclose(out[0][1], out[1][1], rtol=1e-10, atol=1e-13)
-    assert float(jnp.max(jnp.abs(out[0][0]))) > 1e-3  # not a trivial residual
+    np.testing.assert_allclose(out[0][1], out[1][1], rtol=1e-12, atol=1e-15)
+    assert float(jnp.max(jnp.abs(out[0][0]))) > 1e-2  # START is not the truth
     # a gear leaf that is not one scalar per test is mapped, not broadcast
-    monkeypatch.setattr(jfit.problem.SteadyModel, "broadcasts", True)
-    odd = dataclasses.replace(group, gear=Plate(width=np.ones((2, 4)), length=np.ones(2),
-                                                radius=np.ones(2)))
-    assert jfit.problem._broadcast_group(model, odd) is None
+    odd = dataclasses.replace(group, gear=Plate(width=np.ones((4, 2)), length=np.ones(4),
+                                                radius=np.ones(4)))
+    assert jfit.problem._broadcast_group(_BroadcastTrack(), odd) is None
+    # the default model: one steady_state call on the group, as mapped over its tests
+    slips = np.array([0.1, 0.4])
+    wheel_tests = [MeasuredTest(slip=slips, drawbar_pull=np.array([100.0, 300.0]), load=w,
+                                gear=RigidWheel(radius=0.3, width=b))
+                   for b, w in ((0.1, 1500.0), (0.25, 4000.0))]
+    wheel_group = jfit.problem._group(wheel_tests, 0)[0]
+    model = jfit.problem.steady_model()
+    assert model.broadcasts
+    base = Soil(c=5e3, phi=0.5, k_c=3e4, k_phi=8e5, n=0.9, K=0.02)
+    call = jfit.problem._call_model
+    one = jax.jit(call, static_argnums=0)(model, base,
+                                          jfit.problem._broadcast_group(model, wheel_group))
+    mapped = jax.jit(jax.vmap(call, in_axes=(None, None, 0)), static_argnums=0)(model, base,
+                                                                                 wheel_group)
+    np.testing.assert_allclose(one.drawbar_pull, mapped.drawbar_pull, rtol=1e-12)
+    np.testing.assert_allclose(one.sinkage, mapped.sinkage, rtol=1e-12)
 
 
 def test_fast_compile_options_leave_out_what_jaxlib_does_not_know(monkeypatch):

@@ -163,6 +163,23 @@ def _over_starts(f, in_axes):
     return g
 
 
+def _over_curves_and_starts(f):
+    """``f(state, tests, base, n)`` of a batched fit mapped over its curves (leading axis B of
+    every leaf of ``state``, ``tests`` and ``base``) and starts (second axis S of ``state``) in
+    one ``vmap`` over the B S pairs, each curve's tests and base repeated once per start: the
+    model is traced through one batching pass, not two."""
+    mapped = jax.vmap(f, in_axes=(0, 0, 0, None))
+
+    @functools.wraps(f)
+    def g(state, tests, base, n):
+        b, s = jax.tree_util.tree_leaves(state)[0].shape[:2]
+        flat = jax.tree_util.tree_map(lambda a: a.reshape((b * s,) + a.shape[2:]), state)
+        rep = functools.partial(jax.tree_util.tree_map, lambda a: jnp.repeat(a, s, axis=0))
+        out = mapped(flat, rep(tests), rep(base), n)
+        return jax.tree_util.tree_map(lambda a: a.reshape((b, s) + a.shape[1:]), out)
+    return g
+
+
 #: A fit whose iterations are cheap compiles its loop with
 #: :func:`jaxterra._xla.fast_compile_options` (LLVM's optimisations and XLA:CPU's MLIR fusion
 #: emitters off). Measured on the six-parameter fit of ``benchmarks/fit.py`` (four curves, 20
@@ -215,7 +232,7 @@ def _compiled(problem, method, lr, batched, fast=False):
     fin_v = fin
     if batched:
         init_v = jax.vmap(init_v, in_axes=(0, 0, 0))
-        run_v = jax.vmap(run_v, in_axes=(0, 0, 0, None))
+        run_v = _over_curves_and_starts(run)
         fin_v = jax.vmap(fin, in_axes=(0, 0, 0, 0))
     # fin runs once per fit on matrices of the parameters' size: compiled for compile time,
     # its run time is negligible either way
