@@ -15,7 +15,7 @@ step), against four for RK4. It needs three back values: the first three steps a
 
 :class:`HammingCarry` holds the back values; :func:`hamming_step` takes the step index (not
 batched, e.g. the counter of a ``lax.scan``) and switches between the RK4 start and the
-predictor-corrector with ``lax.cond`` (a real branch, even under ``vmap``).
+predictor-corrector stage by stage with ``lax.cond`` (a real branch, even under ``vmap``).
 
 References
 ----------
@@ -110,9 +110,12 @@ def hamming_init(y) -> HammingCarry:
 def hamming_step(f, t, y, h, carry: HammingCarry, step):
     """One step of the modified Hamming method (RK4 for steps 0, 1, 2).
 
-    The two evaluations of the predictor-corrector, f_n = f(t_n, y_n) and f(t_{n+1}, m_{n+1}),
-    run in a ``lax.fori_loop`` of two stages, so ``f`` is traced once there and once in the
-    RK4 start (the other branch of the ``lax.cond``).
+    Both kinds of step run in one ``lax.fori_loop`` of four stages, so ``f`` has one call site
+    (it is traced and compiled once; the vehicle's right-hand side is most of its program).
+    Stage i evaluates f under a ``lax.cond`` that is true for all four stages of an RK4 step
+    and for the first two of a predictor-corrector step, f_n = f(t_n, y_n) and
+    f(t_{n+1}, m_{n+1}); the stages a step does not use cost a branch each. With ``step`` not
+    batched the branch is a real one under ``vmap``.
 
     Parameters
     ----------
@@ -126,31 +129,37 @@ def hamming_step(f, t, y, h, carry: HammingCarry, step):
     -------
     (y_{n+1}, new carry)
     """
-    def start(_):
-        y_new, fn = _rk4(f, t, y, h)
-        return y_new, fn, _tm(jnp.zeros_like, y)
+    start = step < 3
+    a = jnp.asarray(_RK4_A)
+    b = jnp.asarray(_RK4_B)
+    where = jnp.where
 
     def predictor(fn):
-        return _tm(lambda y3, a, b, c: y3 + (4.0 * h / 3.0) * (2.0 * a - b + 2.0 * c),
+        return _tm(lambda y3, u, v, w: y3 + (4.0 * h / 3.0) * (2.0 * u - v + 2.0 * w),
                    carry.y3, fn, carry.f1, carry.f2)
 
-    def pece(_):
-        def stage(i, c):  # f_n at y_n, then f at the modified predictor m_{n+1}
-            fn, _ = c
-            mod = _tm(lambda p_, pc, y_: jnp.where(i == 0, y_, p_ - (112.0 / 121.0) * pc),
-                      predictor(fn), carry.pc, y)
-            k = f(t + i * h, mod)
-            return _tm(lambda u, v: jnp.where(i == 0, u, v), k, fn), k
+    def stage(i, c):
+        k_prev, fn, acc, last = c
+        ai = a[i]
+        # the stage's point: RK4's y + a_i h k_{i-1}; Hamming's y_n, then m_{n+1}
+        mod = _tm(lambda p_, pc: p_ - (112.0 / 121.0) * pc, predictor(fn), carry.pc)
+        point = _tm(lambda y_, k_, m_: where(start, y_ + (ai * h) * k_, where(i == 0, y_, m_)),
+                    y, k_prev, mod)
+        ti = t + where(start, ai, i.astype(ai.dtype)) * h
 
-        zeros = _tm(jnp.zeros_like, y)
-        fn, fm = jax.lax.fori_loop(0, 2, stage, (zeros, zeros))
-        p = predictor(fn)
-        corr = _tm(lambda y0, y2, a, b, c: (9.0 * y0 - y2) / 8.0
-                   + (3.0 * h / 8.0) * (a + 2.0 * b - c), y, carry.y2, fm, fn, carry.f1)
-        y_new = _tm(lambda c_, p_: c_ + (9.0 / 121.0) * (p_ - c_), corr, p)
-        return y_new, fn, _tm(lambda p_, c_: p_ - c_, p, corr)
+        def evaluate(c_):
+            k = f(ti, point)
+            return (k, _tm(lambda u, v: where(i == 0, u, v), k, c_[1]),
+                    _tm(lambda s_, k_: s_ + (b[i] * h) * k_, c_[2], k), k)
+        return jax.lax.cond(start | (i < 2), evaluate, lambda c_: c_, c)
 
-    y_new, fn, pc = jax.lax.cond(step < 3, start, pece, None)
+    zeros = _tm(jnp.zeros_like, y)
+    _, fn, y_rk4, fm = jax.lax.fori_loop(0, 4, stage, (zeros, zeros, y, zeros))
+    p = predictor(fn)
+    corr = _tm(lambda y0, y2, u, v, w: (9.0 * y0 - y2) / 8.0 + (3.0 * h / 8.0) * (u + 2.0 * v - w),
+               y, carry.y2, fm, fn, carry.f1)
+    y_new = _tm(lambda r, c_, p_: where(start, r, c_ + (9.0 / 121.0) * (p_ - c_)), y_rk4, corr, p)
+    pc = _tm(lambda p_, c_: where(start, 0.0 * p_, p_ - c_), p, corr)
     new = HammingCarry(y1=y, y2=carry.y1, y3=carry.y2, f1=fn, f2=carry.f1, pc=pc)
     return y_new, new
 
