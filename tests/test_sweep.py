@@ -144,6 +144,21 @@ def test_results_independent_of_chunk_size():
     assert a["v"].shape == (150, 2) and a["flag"].dtype == bool
 
 
+def test_small_sweeps_compile_fast_and_agree_with_the_optimised_code(monkeypatch):
+    from jaxterra.sweep import run as run_module
+    from jaxterra.sweep import spec as spec_module
+
+    spec = make_spec(n=40, chunk=40)
+    assert spec.n_samples <= run_module.FAST_COMPILE_SAMPLES
+    fast = sw.run_sweep(spec, progress=False)
+    monkeypatch.setattr(run_module, "FAST_COMPILE_SAMPLES", 0)
+    optimised = sw.run_sweep(spec, progress=False)
+    flags = {k[-1] for k in spec_module._CACHE if k[0] == "chunk"}
+    assert {True, False} <= flags  # one chunk function of each kind was built
+    for k in fast.columns:  # the same draws and outputs, to rounding
+        np.testing.assert_allclose(fast[k], optimised[k], rtol=1e-12, atol=1e-300)
+
+
 def test_bad_correlation_refused():
     with pytest.raises(ValueError, match="positive definite"):
         sw.SampleSpec({"a": sw.Normal(0, 1), "b": sw.Normal(0, 1), "c": sw.Normal(0, 1)},

@@ -21,6 +21,7 @@ import numpy as np
 from jax.sharding import Mesh, PartitionSpec
 
 from .. import status as _status
+from .._xla import fast_compile_options
 from . import store
 from .mobility import METRICS, Mobility
 from .pathwise import Sensitivities as Sensitivities
@@ -92,15 +93,24 @@ def _mesh(devices) -> Mesh:
     return Mesh(np.asarray(devices), (_AXIS,))
 
 
-def _chunk_function(samples: SampleSpec, model, mesh: Mesh | None):
-    key = ("chunk",) + _structure_key(samples, model, mesh.devices.ravel().tolist())
+#: A sweep of at most this many samples compiles its chunk function with
+#: :func:`jaxterra._xla.fast_compile_options` (LLVM at -O0, no MLIR fusion emitters). Measured on
+#: the example configuration (``jaxterra.sweep.config.example_config``), one core of a 2-core
+#: x86_64 CPU, in separate runs: compile about 10 s with XLA's defaults, 2.4-3.3 s with them;
+#: a sample then costs about 220 us instead of 20 us. At this size at most 1.8 s is lost for the
+#: 7 s saved (``jaxterra demo``'s 4,096 samples: the chunk's compile 12.6 s -> 2.4 s).
+FAST_COMPILE_SAMPLES = 8192
+
+
+def _chunk_function(samples: SampleSpec, model, mesh: Mesh | None, fast: bool = False):
+    key = ("chunk",) + _structure_key(samples, model, mesh.devices.ravel().tolist()) + (fast,)
     fn = _CACHE.get(key)
     if fn is None:
-        fn = _CACHE[key] = _build_chunk_function(samples, model, mesh)
+        fn = _CACHE[key] = _build_chunk_function(samples, model, mesh, fast)
     return fn
 
 
-def _build_chunk_function(samples: SampleSpec, model, mesh: Mesh | None):
+def _build_chunk_function(samples: SampleSpec, model, mesh: Mesh | None, fast: bool = False):
     def per_sample(key, dists, chol, index):
         x = samples.sample_one(key, index, dists, chol)
         return x, _call_model(model, x, smooth=False)
@@ -109,7 +119,7 @@ def _build_chunk_function(samples: SampleSpec, model, mesh: Mesh | None):
     if mesh is not None and mesh.size > 1:
         P = PartitionSpec
         f = jax.shard_map(f, mesh=mesh, in_specs=(P(), P(), P(), P(_AXIS)), out_specs=P(_AXIS))
-    return jax.jit(f)
+    return jax.jit(f, compiler_options=fast_compile_options() if fast else None)
 
 
 class _Progress:
@@ -213,7 +223,8 @@ def _plan(spec: SweepSpec, devices) -> _Plan:
     # samples computed per call: the chunk (or the whole sweep if smaller), padded to a
     # multiple of the device count
     width = -(-min(cs, spec.n_samples) // ndev) * ndev
-    fn = _chunk_function(spec.samples, spec.model, mesh)
+    fn = _chunk_function(spec.samples, spec.model, mesh,
+                         fast=spec.n_samples <= FAST_COMPILE_SAMPLES)
     key = spec.key()
     dists = spec.samples.distributions()
     dtype = jnp.result_type(float)
