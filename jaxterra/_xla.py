@@ -1,8 +1,9 @@
 """XLA compile options for programs whose compilation outweighs their run time.
 
-A fit's loop over a few readings, or its once-per-fit finishing step, runs for milliseconds
-after seconds of compilation. :func:`fast_compile_options` gives the options that trade some
-run time for a much shorter compile there:
+A fit's loop over a few readings, its once-per-fit finishing step, or the chunk function of a
+sweep of a few thousand samples runs for milliseconds after seconds of compilation.
+:func:`fast_compile_options` gives the options that trade some run time for a much shorter
+compile there:
 
 - ``xla_backend_optimization_level = 0``: LLVM's optimisation passes off;
 - ``xla_cpu_use_fusion_emitters = False``: XLA:CPU emits each fused kernel directly as LLVM IR
@@ -13,8 +14,10 @@ Measured on the loop of the six-parameter fit of ``benchmarks/fit.py`` (float64,
 2-core x86_64 CPU, one start): compile 4.6-5.7 s with XLA's defaults, 2.1-2.3 s with both
 options, an iteration 1.3 ms against 1.4-1.5 ms. With 128 starts the iteration costs 171 ms
 against 90 ms, which is why a fit applies them only to small problems
-(:data:`jaxterra.fit.solvers._FAST_COMPILE_BUDGET`). The vehicle's step keeps the fusion
-emitters: without them its 1,000-vehicle run took 35-47 % longer.
+(:data:`jaxterra.fit.solvers._FAST_COMPILE_BUDGET`) and a sweep only up to
+:data:`jaxterra.sweep.run.FAST_COMPILE_SAMPLES` samples (a sample costs about 220 us instead of
+20 us). The vehicle's step keeps the fusion emitters: without them its 1,000-vehicle run took
+35-47 % longer.
 
 The options are platform-neutral debug options (another backend ignores the CPU one); an
 option this jaxlib does not know is left out (:func:`fast_compile_options` asks it once).
