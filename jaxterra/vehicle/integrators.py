@@ -61,11 +61,6 @@ def rk4_step(f, t, y, h, k1=None):
     ``k1 = f(t, y)`` may be passed if already computed. The four stages run in a
     ``lax.fori_loop``, so ``f`` is traced (and compiled) once, not four times.
     """
-    return _rk4(f, t, y, h, k1)[0]
-
-
-def _rk4(f, t, y, h, k1=None):
-    """(y_{n+1}, k1) of :func:`rk4_step`."""
     a = jnp.asarray(_RK4_A)
     b = jnp.asarray(_RK4_B)
     start = 0
@@ -76,16 +71,13 @@ def _rk4(f, t, y, h, k1=None):
     acc0 = _tm(lambda y_, k_: y_ + (h * _RK4_B[0]) * k_, y, k1) if start else y
 
     def stage(i, carry):
-        k_prev, first, acc = carry
+        k_prev, acc = carry
         ai = a[i]
         yi = _tm(lambda y_, k_: y_ + (ai * h) * k_, y, k_prev)
         k = f(t + ai * h, yi)
-        first = _tm(lambda u, v: jnp.where(i == 0, u, v), k, first)
-        acc = _tm(lambda s_, k_: s_ + (b[i] * h) * k_, acc, k)
-        return k, first, acc
+        return k, _tm(lambda s_, k_: s_ + (b[i] * h) * k_, acc, k)
 
-    _, k1, acc = jax.lax.fori_loop(start, 4, stage, (k1, k1, acc0))
-    return acc, k1
+    return jax.lax.fori_loop(start, 4, stage, (k1, acc0))[1]
 
 
 @jax.tree_util.register_dataclass
@@ -138,8 +130,8 @@ def hamming_step(f, t, y, h, carry: HammingCarry, step):
         return _tm(lambda y3, u, v, w: y3 + (4.0 * h / 3.0) * (2.0 * u - v + 2.0 * w),
                    carry.y3, fn, carry.f1, carry.f2)
 
-    def stage(i, c):
-        k_prev, fn, acc, last = c
+    def stage(i, c):  # c = (the last stage's f, f_n, the RK4 sum)
+        k_prev, fn, acc = c
         ai = a[i]
         # the stage's point: RK4's y + a_i h k_{i-1}; Hamming's y_n, then m_{n+1}
         mod = _tm(lambda p_, pc: p_ - (112.0 / 121.0) * pc, predictor(fn), carry.pc)
@@ -150,11 +142,12 @@ def hamming_step(f, t, y, h, carry: HammingCarry, step):
         def evaluate(c_):
             k = f(ti, point)
             return (k, _tm(lambda u, v: where(i == 0, u, v), k, c_[1]),
-                    _tm(lambda s_, k_: s_ + (b[i] * h) * k_, c_[2], k), k)
+                    _tm(lambda s_, k_: s_ + (b[i] * h) * k_, c_[2], k))
         return jax.lax.cond(start | (i < 2), evaluate, lambda c_: c_, c)
 
     zeros = _tm(jnp.zeros_like, y)
-    _, fn, y_rk4, fm = jax.lax.fori_loop(0, 4, stage, (zeros, zeros, y, zeros))
+    # fm: f at m_{n+1}, the last stage a predictor-corrector step evaluates
+    fm, fn, y_rk4 = jax.lax.fori_loop(0, 4, stage, (zeros, zeros, y))
     p = predictor(fn)
     corr = _tm(lambda y0, y2, u, v, w: (9.0 * y0 - y2) / 8.0 + (3.0 * h / 8.0) * (u + 2.0 * v - w),
                y, carry.y2, fm, fn, carry.f1)
