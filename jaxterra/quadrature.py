@@ -30,6 +30,7 @@ References
 from __future__ import annotations
 
 import dataclasses
+import math
 from fractions import Fraction
 
 import jax
@@ -136,15 +137,13 @@ def sum_over_nodes(body, size: int):
     ``body(k, acc)`` returns the tuple ``acc`` plus node k's terms (``acc`` None: the terms
     alone). Every node runs inside one ``lax.fori_loop`` from zero accumulators, their shapes
     from :func:`jax.eval_shape`: a first node peeled off the loop to set them compiles to
-    kernels of its own outside it, costlier than the loop's, most of all under differentiation
-    (before the stored values below, the soil gradient of the default steady state cost 1.9
-    forward passes this way, 2.1-2.2 with the first node peeled). Under reverse-mode
-    differentiation the body is rematerialised but for its transcendental results (exp, log,
-    expm1, ...: :func:`_saveable`), which are stored, one array of the points' shape per node
-    each (the default patch: 9 per node, 360 bytes per point in float32). Measured, soil
-    gradient of the default steady state over forward passes: 1.46 storing them, 1.88
-    recomputing the whole node (10,000 points); 1.87 and 1.94 at 100,000, where the stored
-    values (36 MB) no longer stay in cache.
+    kernels of its own outside it, costlier than the loop's, most of all under differentiation.
+    Under reverse-mode differentiation the body is rematerialised but for what
+    :func:`_saveable` stores: trigonometric results (in a node loop these act on per-point
+    angles such as the soil's phi, so JAX hoists them out of the loop and stores one array per
+    point), and, while an array holds at most :data:`SAVE_POINTS` points, the other
+    transcendental results (exp, log, pow, expm1, ...), one array per node each (the default
+    patch: 9 per node, 360 bytes per point in float32).
     """
     zeros = tuple(_zeros(a) for a in jax.eval_shape(body, 0, None))
     return jax.lax.fori_loop(0, size, jax.checkpoint(body, policy=_saveable), zeros)
@@ -152,12 +151,26 @@ def sum_over_nodes(body, size: int):
 
 _TRANSCENDENTAL = frozenset({"exp", "exp2", "log", "expm1", "log1p", "pow", "tan", "sin", "cos",
                              "sqrt", "rsqrt", "atan2", "asin", "acos", "tanh", "logistic"})
+_TRIGONOMETRIC = frozenset({"tan", "sin", "cos", "atan2", "asin", "acos"})
+
+#: Under reverse-mode differentiation a node loop stores its per-node transcendental results
+#: while an array holds at most this many points, and recomputes them beyond (:func:`_saveable`).
+#: Measured, soil gradient of the default steady state over a forward pass, one core: storing,
+#: 1.55 at 20,000 points, 1.53 at 40,000, 1.90 at 60,000 and 1.88 at 100,000; recomputing, 1.59,
+#: 1.60, 1.61 and 1.62-1.69. Beyond about 50,000 points the stored arrays (with the rest of the
+#: program's temporaries, 62 MB at 100,000 points) exceed the 32 MB above which glibc's malloc
+#: maps fresh pages for every call: 15,000 page faults, 36 ms of system time per gradient.
+SAVE_POINTS = 32768
 
 
-def _saveable(prim, *_, **__):
-    """``jax.checkpoint`` policy of the node loops: store the transcendental functions' results,
-    recompute the rest of a node."""
-    return prim.name in _TRANSCENDENTAL
+def _saveable(prim, *avals, **__):
+    """``jax.checkpoint`` policy of the node loops: store trigonometric results (per-point angles
+    in a node loop, hoisted out of it by JAX), and the other transcendental results while the
+    arrays hold at most :data:`SAVE_POINTS` points; recompute the rest of a node."""
+    if prim.name in _TRIGONOMETRIC:
+        return True
+    points = max((math.prod(a.shape) for a in avals if hasattr(a, "shape")), default=1)
+    return prim.name in _TRANSCENDENTAL and points <= SAVE_POINTS
 
 
 def _zeros(struct):
