@@ -82,6 +82,11 @@ def _rows_steady_state(d: dict) -> list[dict]:
                                  "per CPU-s over those of the node's fused arithmetic)",
                          "jaxterra": default["share_of_ceiling"], "reference": None,
                          "ratio": None})
+        if "share_of_ceiling_in_cache" in default:
+            rows.append({"what": "steady state, default: share of the ceiling at the batch's "
+                                 "size (the same arithmetic in a node loop over 1e5 points)",
+                         "jaxterra": default["share_of_ceiling_in_cache"], "reference": None,
+                         "ratio": None})
         rows.append({"what": "steady state compile time, default [s]",
                      "jaxterra": default["compile_s"], "reference": None, "ratio": None})
     if "default_over_baseline_cpu" in d:

@@ -17,10 +17,12 @@ runs on one core, as a researcher's script would.
 
 Also measured in the same run: the ceiling (the node's own arithmetic fused over 1e7 float32
 elements, :func:`ceiling`), so each configuration reports its share of it (node evaluations per
-CPU-second over the ceiling's); the cost of a gradient with respect to the soil over that of the
-forward solve (on the main batch and on 10,000 points); and, with ``--baseline DIR`` (a
-checkout of an earlier version), that version's default in a subprocess, for the speed-up in
-points per CPU-second.
+CPU-second over the ceiling's), and the same arithmetic in a node loop over as many points as
+the main batch (:func:`ceiling_in_cache`, the stricter bound: the 1e7-element loop streams its
+arrays from memory, and the node loops, whose arrays stay in cache, can beat it); the cost of a
+gradient with respect to the soil over that of the forward solve (on the main batch and on
+10,000 points); and, with ``--baseline DIR`` (a checkout of an earlier version), that version's
+default in a subprocess, for the speed-up in points per CPU-second.
 
 Prints ONE JSON line. ``--quick`` uses smaller batches (for a smoke test).
 """
@@ -107,22 +109,38 @@ def best_cpu_s(fn, *args, repeat=3):
     return best
 
 
+def _node(x):
+    """The node's own arithmetic: 1 - cos and x - sin (the float32 series), Bekker's power
+    (exp, log) and the Janosi-Hanamoto factor (expm1), summed with a weight."""
+    vx, mx = vers_xms(x)
+    local = RADIUS * (0.18 - vx)
+    sigma = 4e6 * jnp.exp(0.8 * jnp.log(jnp.maximum(local, 1e-9)))
+    j = RADIUS * (0.2 * (0.6 - x) + 0.8 * (0.035 - mx))
+    tau = (800.0 + 0.6 * sigma) * -jnp.expm1(-j / 0.02)
+    return 1e-3 * (sigma * (1.0 - vx) + tau * (x - mx))
+
+
 def ceiling(m=10_000_000, repeat=3):
-    """Node evaluations per CPU-second of the node's own arithmetic, fused over ``m`` float32
-    elements: 1 - cos and x - sin (the float32 series), Bekker's power (exp, log) and the
-    Janosi-Hanamoto factor (expm1), summed with a weight: the most one node can cost."""
+    """Node evaluations per CPU-second of the node's own arithmetic (:func:`_node`), fused over
+    ``m`` float32 elements: the most one node can cost (one elementwise loop, which streams its
+    arrays from memory)."""
+    x = jnp.linspace(0.01, 0.6, m, dtype=jnp.float32)
+    return m / best_cpu_s(jax.jit(_node), x, repeat=repeat)
+
+
+def ceiling_in_cache(m=100_000, nodes=100, repeat=3):
+    """The same arithmetic as :func:`ceiling` on ``m`` points at ``nodes`` nodes, one
+    ``fori_loop`` over the nodes with an accumulator (the node loops' layout: arrays of the
+    batch's size, which stay in cache): node evaluations per CPU-second. Measured here: 448M at
+    10,000 points, 239M at 100,000, against 163M for :func:`ceiling` over 1e7 elements."""
     x = jnp.linspace(0.01, 0.6, m, dtype=jnp.float32)
 
     @jax.jit
-    def nodes(x):
-        vx, mx = vers_xms(x)
-        local = RADIUS * (0.18 - vx)
-        sigma = 4e6 * jnp.exp(0.8 * jnp.log(jnp.maximum(local, 1e-9)))
-        j = RADIUS * (0.2 * (0.6 - x) + 0.8 * (0.035 - mx))
-        tau = (800.0 + 0.6 * sigma) * -jnp.expm1(-j / 0.02)
-        return 1e-3 * (sigma * (1.0 - vx) + tau * (x - mx))  # elementwise: one fused loop
-
-    return m / best_cpu_s(nodes, x, repeat=repeat)
+    def loop(x):
+        def body(k, acc):
+            return acc + _node(x + 1e-7 * k.astype(x.dtype))
+        return jax.lax.fori_loop(0, nodes, body, jnp.zeros_like(x))
+    return m * nodes / best_cpu_s(loop, x, repeat=repeat)
 
 
 def gradient_cost(rule, steps, p, load, slip, repeat=7):
@@ -251,6 +269,8 @@ def main(argv=None):
     scipy_points(range(half, args.scipy_points))
     result["ceiling_node_evals_per_cpu_s"] = ceil = ceiling(1_000_000 if args.quick
                                                              else 10_000_000)
+    result["ceiling_in_cache_node_evals_per_cpu_s"] = ceil_cache = ceiling_in_cache(
+        10_000 if args.quick else 100_000)
     result["default_gradient_over_forward"] = gradient_cost(
         DEFAULT_PATCH_RULE, DEFAULT_NEWTON_STEPS, *[a[:n_main] for a in dev])
     # a fit's or a sweep chunk's size, where the node loops' stored values stay in cache
@@ -285,6 +305,8 @@ def main(argv=None):
             "points_per_cpu_s": n_main / cpu_s,
             "node_evals_per_point": (steps + 1) * PIECES * rule.size,
             "share_of_ceiling": (n_main / cpu_s) * (steps + 1) * PIECES * rule.size / ceil,
+            "share_of_ceiling_in_cache": ((n_main / cpu_s) * (steps + 1) * PIECES * rule.size
+                                          / ceil_cache),
             "ratio_vs_scipy_cpu_time": (n_main / cpu_s) / scipy_cpu_pps,
             "converged_fraction": float(np.mean(code == 0)),
             "max_rel_err_sinkage_vs_scipy": float(np.max(np.abs(z[:k][ok] / rz[ok] - 1))),
