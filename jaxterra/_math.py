@@ -8,10 +8,12 @@ from __future__ import annotations
 
 import math
 
+import jax
 import jax.numpy as jnp
+from jax.custom_derivatives import SymbolicZero
 
 __all__ = ["safe_pow", "pos_pow", "safe_sqrt", "safe_arccos", "safe_log", "safe_exp", "safe_div",
-           "atan2", "horner"]
+           "atan2", "horner", "barrier"]
 
 
 def safe_pow(x, n):
@@ -102,3 +104,32 @@ def atan2(y, x):
     r = v * horner(_ATAN_COEFFS, v * v)
     half = jnp.where(y >= 0, 0.5 * math.pi, -0.5 * math.pi)
     return jnp.where(swap, half - r, jnp.where(x < 0, r + 2.0 * half, r))
+
+
+@jax.custom_jvp
+def barrier(tree):
+    """``jax.lax.optimization_barrier`` of a pytree of arrays, whose JVP passes zero tangents
+    through as symbolic zeros.
+
+    JAX's own rule makes every tangent an array (zeros where the input does not vary) and puts
+    them behind the barrier, where XLA cannot see that they are zero: under the steady state's
+    nested derivative (a pass along the sinkage inside one along the soil) a contact patch's
+    geometry, which does not depend on the soil, then enters the node loop with arrays of zeros
+    as tangents, and the loop and its transpose compute with them. Here only the tangents that
+    are not symbolic zeros go behind a (separate) barrier.
+    """
+    return jax.lax.optimization_barrier(tree)
+
+
+def _barrier_jvp(primals, tangents):
+    (tree,), (tangent,) = primals, tangents
+    leaves, treedef = jax.tree_util.tree_flatten(tree)
+    t_leaves = treedef.flatten_up_to(tangent)
+    moving = [k for k, t in enumerate(t_leaves) if type(t) is not SymbolicZero]
+    out = jax.lax.optimization_barrier(leaves)
+    for k, t in zip(moving, jax.lax.optimization_barrier([t_leaves[k] for k in moving])):
+        t_leaves[k] = t
+    return treedef.unflatten(out), treedef.unflatten(t_leaves)
+
+
+barrier.defjvp(_barrier_jvp, symbolic_zeros=True)

@@ -132,3 +132,31 @@ def test_float64_cos_sin_are_numpys():
     c, s = cos_sin(jnp.asarray(x))
     np.testing.assert_array_equal(np.asarray(c), np.asarray(jnp.cos(jnp.asarray(x))))
     np.testing.assert_array_equal(np.asarray(s), np.asarray(jnp.sin(jnp.asarray(x))))
+
+
+def test_barrier_keeps_zero_tangents_symbolic_and_differentiates():
+    # jax.lax.optimization_barrier's JVP turns every zero tangent into an array of zeros behind
+    # the barrier; jaxterra's barrier leaves them out (one operand fewer here) and its forward
+    # and reverse derivatives are those of the identity
+    from jaxterra._math import barrier
+
+    def f(a, b):
+        u, v = barrier((jnp.sin(a), jnp.cos(b)))
+        return u * v
+
+    def barrier_operands(fn):
+        jaxpr = jax.make_jaxpr(lambda a: jax.jvp(lambda a_: fn(a_, 2.0), (a,), (1.0,)))(1.0)
+        return sorted(len(e.invars) for e in jaxpr.jaxpr.eqns
+                      if e.primitive.name == "optimization_barrier")
+
+    def plain(a, b):
+        u, v = jax.lax.optimization_barrier((jnp.sin(a), jnp.cos(b)))
+        return u * v
+
+    assert barrier_operands(plain) == [2, 2]  # b's zero tangent as an array
+    assert barrier_operands(f) == [1, 2]
+    _, tangent = jax.jvp(lambda a: f(a, 2.0), (1.0,), (1.0,))
+    assert math.isclose(float(tangent), math.cos(1.0) * math.cos(2.0), rel_tol=1e-6)
+    da, db = jax.grad(f, argnums=(0, 1))(1.0, 2.0)
+    assert math.isclose(float(da), math.cos(1.0) * math.cos(2.0), rel_tol=1e-6)
+    assert math.isclose(float(db), -math.sin(1.0) * math.sin(2.0), rel_tol=1e-6)

@@ -49,12 +49,11 @@ from __future__ import annotations
 import dataclasses
 import math
 
-import jax
 import jax.numpy as jnp
 import numpy as np
 
 from .._checks import Range, check_fields, in_domain
-from .._math import safe_div
+from .._math import barrier, safe_div
 from .._pytree import pytree_dataclass
 from ..forces import WheelForces
 from ..gear import FlexibleTire
@@ -150,7 +149,7 @@ def _make_patch(dist, soil, gear, sinkage, slip, previous_sinkage=None):
     # soil's own leaves stay outside it: what depends on them alone (tan phi, 1/K) is then
     # loop-invariant, and XLA computes it once per solve instead of at every step of the sinkage
     # solve (two of the step's 32 kernels).
-    head, tail = jax.lax.optimization_barrier((head, tail))
+    head, tail = barrier((head, tail))
     return _Patch(*head, soil, *tail)
 
 
@@ -188,15 +187,23 @@ def _normal_and_displacement(p: _Patch, theta, vers_eq, xms_theta):
     return sigma, j
 
 
-def _reversal(theta1, theta_m, theta2, slip):
-    """(theta_0, has): the shear-reversal angle and whether it lies inside (theta2, theta1)."""
+def _reversal(theta1, theta_m, theta2, slip, xms1=None):
+    """(theta_0, has): the shear-reversal angle and whether it lies inside (theta2, theta1).
+
+    The Newton step uses j / r = i (theta1 - theta) + (1 - i)(xms theta1 - xms theta) and
+    cos theta = 1 - vers theta (:func:`vers_xms`; ``xms1`` = xms theta1 when already known):
+    vectorised polynomials whose derivatives follow from identities, where XLA's CPU ``sin`` and
+    ``cos`` are scalar code and their derivatives add more of it.
+    """
     one_m = 1.0 - slip
     q = safe_div(-6.0 * slip, one_m)
     disc = 4.0 * q - 3.0 * theta1 * theta1
     has = (q > 0) & (disc > 0)
     theta0 = 0.5 * (jnp.sqrt(jnp.where(has, disc, 1.0)) - theta1)
-    f = (theta1 - theta0) - one_m * (jnp.sin(theta1) - jnp.sin(theta0))
-    fp = -1.0 + one_m * jnp.cos(theta0)
+    vers0, xms0 = vers_xms(theta0)
+    xms1 = vers_xms(theta1)[1] if xms1 is None else xms1
+    f = slip * (theta1 - theta0) + one_m * (xms1 - xms0)
+    fp = -1.0 + one_m * (1.0 - vers0)
     fp_ok = jnp.abs(fp) > 1e-3
     step = jnp.where(fp_ok, f / jnp.where(fp_ok, fp, 1.0), 0.0)
     theta0 = theta0 - jnp.clip(step, -0.1, 0.1)
@@ -221,7 +228,7 @@ def _third_break(p: _Patch):
     """The patch's third break: the shear-reversal angle where there is one (a braked wheel),
     else the middle of the longer of [theta2, theta_m] and [theta_m, theta1], so that the
     third piece of the rule always carries work (a select per point, no extra nodes)."""
-    theta0, has = _reversal(p.theta1, p.theta_m, p.theta2, p.slip)
+    theta0, has = _reversal(p.theta1, p.theta_m, p.theta2, p.slip, p.xms1)
     longer_rear = (p.theta_m - p.theta2) > (p.theta1 - p.theta_m)
     middle = 0.5 * (p.theta_m + jnp.where(longer_rear, p.theta2, p.theta1))
     return jnp.where(has, theta0, middle)
