@@ -29,7 +29,7 @@ SHARDED = textwrap.dedent(r"""
         for k in a.columns:
             x, y = np.asarray(a[k], float), np.asarray(b[k], float)
             out["equal"] &= bool(np.array_equal(x, y))
-            d = np.max(np.abs(x - y) / np.maximum(np.abs(y), 1e-30)) if x.size else 0.0
+            d = np.max(np.abs(x - y) / np.maximum(np.abs(y), 1.0)) if x.size else 0.0
             out["max_rel"] = max(out["max_rel"], float(d))
         out[f"n_{cs}"] = len(a)
     # the sharded chunk function really splits the samples over the 4 devices
@@ -71,7 +71,10 @@ def test_sharded_equals_unsharded_on_four_cpu_devices():
     out = json.loads(p.stdout.strip().splitlines()[-1])
     assert out["devices"] == 4 and out["shards"] == [3, 3, 3, 3]
     assert out["n_10"] == 30
-    # the same numbers: per-sample computations do not depend on the partition (float32)
+    # the same numbers: per-sample computations do not depend on the partition. Each per-device
+    # batch size is its own XLA program, whose fusion (and so float32 rounding) may differ: the
+    # columns (coefficients of order 1 or less, flags, slips) agree to 1e-6 absolute, relative
+    # above 1 (a sample taken from the wrong row or device would be off by orders more)
     assert out["max_rel"] <= 1e-6, out
 
 
