@@ -345,34 +345,35 @@ def test_sum_over_nodes_is_the_rule_and_differentiates():
 
 def test_large_batches_recompute_node_values_under_reverse_mode(monkeypatch):
     # above SAVE_POINTS points the node loops store no per-node transcendental results for the
-    # backward pass (a smaller temporary buffer), and the soil gradient is unchanged
+    # backward pass (a smaller temporary buffer), and the soil gradient is unchanged. The policy
+    # is read when a loop is traced: batch sizes of their own (37, and 38 with one point
+    # repeated) give fresh traces, without clearing the caches the other tests share.
     import jaxterra as jt
 
     rng = np.random.default_rng(1)
-    m = 48
+    m = 37
     soils = np.stack([rng.uniform(0, 5e3, m), np.radians(rng.uniform(15, 40, m)),
                       rng.uniform(0, 2e4, m), rng.uniform(3e5, 3e6, m), rng.uniform(0.5, 1.3, m),
                       rng.uniform(0.005, 0.04, m)], axis=1)
-    soils = jnp.asarray(soils, jnp.float32)
-    load = jnp.asarray(rng.uniform(500, 4000, m), jnp.float32)
-    slip = jnp.asarray(rng.uniform(-0.3, 0.8, m), jnp.float32)
+    load, slip = rng.uniform(500, 4000, m), rng.uniform(-0.3, 0.8, m)
     wheel = jt.RigidWheel(0.3, 0.15)
 
-    def total_dp(p):
-        soil = jt.Soil(*[p[:, k] for k in range(6)])
-        return jnp.sum(jt.steady_state(soil, wheel, load, slip).drawbar_pull)
+    def gradient(k):  # the first m points, the last repeated up to k
+        idx = np.minimum(np.arange(k), m - 1)
+        p, w, s = (jnp.asarray(a[idx], jnp.float32) for a in (soils, load, slip))
 
-    def gradient():
-        jax.clear_caches()  # the policy is read when the loop is traced
-        compiled = jax.jit(jax.grad(total_dp)).lower(soils).compile()
-        return np.asarray(compiled(soils)), compiled.memory_analysis().temp_size_in_bytes
+        def total_dp(p):
+            soil = jt.Soil(*[p[:, j] for j in range(6)])
+            return jnp.sum(jt.steady_state(soil, wheel, w, s).drawbar_pull)
 
-    stored, stored_bytes = gradient()
+        compiled = jax.jit(jax.grad(total_dp)).lower(p).compile()
+        return np.asarray(compiled(p))[:m], compiled.memory_analysis().temp_size_in_bytes
+
     monkeypatch.setattr(q, "SAVE_POINTS", m - 1)
-    recomputed, recomputed_bytes = gradient()
+    recomputed, recomputed_bytes = gradient(m)
     monkeypatch.undo()
-    jax.clear_caches()
-    # 9 values per node, 10 nodes, m points, float32, no longer stored
+    stored, stored_bytes = gradient(m + 1)
+    # 9 values per node, 10 nodes, float32, no longer stored
     assert stored_bytes - recomputed_bytes >= 9 * 10 * m * 4
     scale = np.max(np.abs(stored), axis=0)
     assert np.all(scale > 0)
