@@ -319,12 +319,15 @@ def steered_forces(model: Steering, soil, gear, sinkage, slip, rule: Rule = DEFA
     tan_beta = jnp.tan(beta)
     divisor = _divisor(model)
     squeeze = divisor is not None
+    # a product at every node, not a division (XLA:CPU's float32 division costs about 20
+    # products: with it, a step of the sinkage solve took 1.4 times as long at S_y > 0)
+    inv_divisor = 1.0 / divisor if squeeze else None
     lat = (1.0 - p.slip) * tan_beta  # v_y / (r omega) = (1 - i) tan beta
 
     def terms(p, x, w, v_eq, vx, mx):
         sigma, jx = _wr._normal_and_displacement(p, x, v_eq, mx)
         if squeeze:
-            sigma = sigma / divisor
+            sigma = sigma * inv_divisor
         jy = p.radius * lat * (p.theta1 - x)
         tau_x, tau_y = _split_shear(soil, sigma, jx, jy)
         cx, sx_rim = 1.0 - vx, x - mx
