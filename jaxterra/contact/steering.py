@@ -319,8 +319,8 @@ def steered_forces(model: Steering, soil, gear, sinkage, slip, rule: Rule = DEFA
     tan_beta = jnp.tan(beta)
     divisor = _divisor(model)
     squeeze = divisor is not None
-    # a product at every node, not a division (XLA:CPU's float32 division costs about 20
-    # products: with it, a step of the sinkage solve took 1.4 times as long at S_y > 0)
+    # a product at every node, not a division: with the division, XLA compiled a step of the
+    # sinkage solve with one more loop, 1.4 times as long at S_y > 0 (10,000 points, one core)
     inv_divisor = 1.0 / divisor if squeeze else None
     lat = (1.0 - p.slip) * tan_beta  # v_y / (r omega) = (1 - i) tan beta
 
