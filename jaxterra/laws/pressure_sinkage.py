@@ -179,8 +179,8 @@ class Reece(PressureSinkageLaw):
     def at(self, soil, width, slip=0.0):
         """z -> k' (z/b)^n [Pa], k' = c k_c' + gamma b k_phi' formed once (slip unused)."""
         k = soil.c * soil.k_c_reece + soil.unit_weight * width * soil.k_phi_reece
-        n, per_width = soil.n, 1.0 / width  # a product at each node, not a division (the
-        return lambda z: k * pos_pow(z * per_width, n)  # forward 10 % faster, 20,000 points)
+        n = soil.n
+        return lambda z: k * pos_pow(z / width, n)
 
     def valid(self, soil, width=None):
         """k' = c k_c' + gamma b k_phi' > 0 (given a width b)."""
@@ -310,8 +310,8 @@ class SlipSinkageRatio(PressureSinkageLaw):
 
     def at(self, soil, width, slip=0.0):
         """z -> base(z / K_s) [Pa], the base law's curve at slip i (``base.at``)."""
-        base, per_ks = self.base.at(soil, width, slip), 1.0 / self.ratio(slip)
-        return lambda z: base(z * per_ks)  # a product at each node, not a division
+        base, ks = self.base.at(soil, width, slip), self.ratio(slip)
+        return lambda z: base(z / ks)
 
     def sinkage(self, soil, width, pressure, slip=0.0, **kwargs):
         """z = K_s z_base(p) [m]."""
