@@ -269,10 +269,9 @@ def _solve(soil, gear, load, slip, previous_sinkage, rtol, dynamic, static, rule
 
     z, width, forces, resid = _equilibrium(soil, gear, load_s, slip_s, previous_sinkage,
                                            dynamic, static, rule, newton_steps, method)
-    converged = jax.lax.stop_gradient(resid) <= rtol * load_s
+    converged = resid <= rtol * load_s
     floor = 0.0 if previous_sinkage is None else rut_floor(soil, gear, previous_sinkage)
-    short = jax.lax.stop_gradient(forces.vertical_force < load_s)
-    buried = short & (z - floor >= 0.98 * gear.radius)
+    buried = (forces.vertical_force < load_s) & (z - floor >= 0.98 * gear.radius)
     if isinstance(distribution, ContactModel):
         sinkage = distribution.rut_depth(soil, gear, z, slip_s)
     else:

@@ -71,14 +71,18 @@ class SaturatingSlipSinkage(PressureSinkageLaw):
         ks = 1.0 + self.a * (1.0 - jnp.exp(-jnp.abs(slip) / s))
         return jnp.where(ks > 0, ks, 1.0)
 
+    def _scale(self, soil, slip):
+        """K_s(i)^(-n) [-], the factor on both moduli."""
+        return jnp.exp(-soil.n * jnp.log(self.ratio(slip)))
+
     def __call__(self, soil, width, sinkage, slip=0.0):
         """p [Pa] at sinkage z [m], width b [m] and slip i [-]."""
-        scale = jnp.exp(-soil.n * jnp.log(self.ratio(slip)))
+        scale = self._scale(soil, slip)
         return bekker(sinkage, width, soil.k_c * scale, soil.k_phi * scale, soil.n)
 
     def at(self, soil, width, slip=0.0):
         """z -> k K_s^(-n) z^n [Pa], the modulus at slip i formed once."""
-        scale = jnp.exp(-soil.n * jnp.log(self.ratio(slip)))
+        scale = self._scale(soil, slip)
         return _power_law(bekker_modulus(width, soil.k_c * scale, soil.k_phi * scale), soil.n)
 
     def sinkage(self, soil, width, pressure, slip=0.0, **_):
@@ -88,5 +92,5 @@ class SaturatingSlipSinkage(PressureSinkageLaw):
     def work(self, soil, width, sinkage, slip=0.0):
         """k K_s^(-n) z^(n+1) / (n+1) [N/m]."""
         k = bekker_modulus(width, soil.k_c, soil.k_phi)
-        scale = jnp.exp(-soil.n * jnp.log(self.ratio(slip)))
+        scale = self._scale(soil, slip)
         return k * scale * pos_pow(sinkage, soil.n + 1.0) / (soil.n + 1.0)

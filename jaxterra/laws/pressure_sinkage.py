@@ -80,7 +80,12 @@ def reece(z, width, c, unit_weight, k_c_reece, k_phi_reece, n):
     k_c_reece, k_phi_reece : dimensionless moduli k_c', k_phi' [-]
     n : sinkage exponent [-]
     """
-    return (c * k_c_reece + unit_weight * width * k_phi_reece) * pos_pow(z / width, n)
+    return _reece_modulus(width, c, unit_weight, k_c_reece, k_phi_reece) * pos_pow(z / width, n)
+
+
+def _reece_modulus(width, c, unit_weight, k_c_reece, k_phi_reece):
+    """Reece's k' = c k_c' + gamma b k_phi' [Pa] at the width b."""
+    return c * k_c_reece + unit_weight * width * k_phi_reece
 
 
 def sela_ehrlich(z, hydraulic_radius, p0, p1, k0, k1, n, compaction=0.0):
@@ -178,20 +183,22 @@ class Reece(PressureSinkageLaw):
 
     def at(self, soil, width, slip=0.0):
         """z -> k' (z/b)^n [Pa], k' = c k_c' + gamma b k_phi' formed once (slip unused)."""
-        k = soil.c * soil.k_c_reece + soil.unit_weight * width * soil.k_phi_reece
-        n = soil.n
+        k, n = self._modulus(soil, width), soil.n
         return lambda z: k * pos_pow(z / width, n)
+
+    @staticmethod
+    def _modulus(soil, width):
+        return _reece_modulus(width, soil.c, soil.unit_weight, soil.k_c_reece, soil.k_phi_reece)
 
     def valid(self, soil, width=None):
         """k' = c k_c' + gamma b k_phi' > 0 (given a width b)."""
         if width is None:
             return True
-        return soil.c * soil.k_c_reece + soil.unit_weight * width * soil.k_phi_reece > 0
+        return self._modulus(soil, width) > 0
 
     def sinkage(self, soil, width, pressure, slip=0.0, **_):
         """z = b (p / k')^(1/n), k' = c k_c' + gamma b k_phi' [m]."""
-        k = soil.c * soil.k_c_reece + soil.unit_weight * width * soil.k_phi_reece
-        return width * pos_pow(safe_div(pressure, k), 1.0 / soil.n)
+        return width * pos_pow(safe_div(pressure, self._modulus(soil, width)), 1.0 / soil.n)
 
 
 @law
