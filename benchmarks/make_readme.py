@@ -16,6 +16,7 @@ import argparse
 import json
 import pathlib
 import re
+import statistics
 import subprocess
 import sys
 
@@ -77,33 +78,39 @@ def _rows_steady_state(d: dict) -> list[dict]:
         rows.append({"what": "steady state, 1e5 points, default rule [points/CPU-s]",
                      "jaxterra": default["points_per_cpu_s"], "reference": cpu_ref,
                      "ratio": default.get("ratio_vs_scipy_cpu_time")})
-        if "share_of_ceiling" in default:
+        share = d.get("default_side_by_side") or default  # paired calls where measured
+        paired = " (median of calls side by side)" if "default_side_by_side" in d else ""
+        if "share_of_ceiling" in share:
             rows.append({"what": "steady state, default: share of the ceiling (node evaluations "
-                                 "per CPU-s over those of the node's fused arithmetic)",
-                         "jaxterra": default["share_of_ceiling"], "reference": None,
+                                 f"per CPU-s over those of the node's fused arithmetic){paired}",
+                         "jaxterra": share["share_of_ceiling"], "reference": None,
                          "ratio": None})
-        if "share_of_ceiling_in_cache" in default:
+        if "share_of_ceiling_in_cache" in share:
             rows.append({"what": "steady state, default: share of the ceiling at the batch's "
-                                 "size (the same arithmetic in a node loop over 1e5 points)",
-                         "jaxterra": default["share_of_ceiling_in_cache"], "reference": None,
+                                 "size (the same arithmetic in a node loop over 1e5 points)"
+                                 + paired,
+                         "jaxterra": share["share_of_ceiling_in_cache"], "reference": None,
                          "ratio": None})
         rows.append({"what": "steady state compile time, default [s]",
                      "jaxterra": default["compile_s"], "reference": None, "ratio": None})
     if "default_over_baseline_cpu" in d:
         base = d["baseline"]["points_per_cpu_s"]
         rows.append({"what": "steady state, default, against the previous default in the same "
-                             "run [points/CPU-s]",
-                     "jaxterra": default["points_per_cpu_s"], "reference": base,
-                     "ratio": d["default_over_baseline_cpu"]})
+                             "run [points/CPU-s; ratio: median of calls side by side]",
+                     "jaxterra": (statistics.median(d["default_side_by_side"]
+                                                    ["default_points_per_cpu_s"])
+                                  if "default_side_by_side" in d
+                                  else default["points_per_cpu_s"]),
+                     "reference": base, "ratio": d["default_over_baseline_cpu"]})
     if "default_gradient_over_forward" in d:
         n = d.get("default", {}).get("points", 100_000)
         rows.append({"what": f"steady state, gradient of DP with respect to the soil / forward "
-                             f"solve, {n:,} points [CPU time]",
+                             f"solve, {n:,} points [CPU time, median of paired calls]",
                      "jaxterra": d["default_gradient_over_forward"], "reference": None,
                      "ratio": None})
     if "default_gradient_over_forward_10k" in d:
         rows.append({"what": "steady state, gradient of DP with respect to the soil / forward "
-                             "solve, 10,000 points [CPU time]",
+                             "solve, 10,000 points [CPU time, median of paired calls]",
                      "jaxterra": d["default_gradient_over_forward_10k"], "reference": None,
                      "ratio": None})
     acc = d.get("default_accuracy_vs_converged_f64")
@@ -144,6 +151,14 @@ def _rows_vehicle(d: dict) -> list[dict]:
     if "target_1000x3s_wall_s" in d:
         rows.append({"what": "vehicle ODE, 1,000 vehicles x 3 s at dt = 1 ms, wall time [s]",
                      "jaxterra": d["target_1000x3s_wall_s"], "reference": None, "ratio": None})
+    base = d.get("baseline")
+    if base:
+        rows.append({"what": "vehicle ODE, 1,000 vehicles x 3 s, against the version before the "
+                             "default path's rewrite, side by side [vehicle-steps/CPU-s, "
+                             "medians]",
+                     "jaxterra": statistics.median(base["this_vehicle_steps_per_cpu_s"]),
+                     "reference": statistics.median(base["baseline_vehicle_steps_per_cpu_s"]),
+                     "ratio": base["ratio_cpu"]})
     comp = [run["compile_s"] for run in d.get("jax", [])]
     if comp:
         rows.append({"what": "vehicle ODE, longest compile time [s]", "jaxterra": max(comp),

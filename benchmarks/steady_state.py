@@ -33,6 +33,7 @@ import argparse
 import json
 import os
 import resource
+import subprocess
 import sys
 import time
 
@@ -135,19 +136,26 @@ def ceiling_in_cache(m=100_000, nodes=100, repeat=3):
     batch's size, which stay in cache): node evaluations per CPU-second. Measured here: 448M at
     10,000 points, 239M at 100,000, against 163M for :func:`ceiling` over 1e7 elements."""
     x = jnp.linspace(0.01, 0.6, m, dtype=jnp.float32)
+    return m * nodes / best_cpu_s(_node_loop(nodes), x, repeat=repeat)
 
+
+def _node_loop(nodes):
+    """:func:`_node` at ``nodes`` nodes of every point, one ``fori_loop``, jitted."""
     @jax.jit
     def loop(x):
         def body(k, acc):
             return acc + _node(x + 1e-7 * k.astype(x.dtype))
         return jax.lax.fori_loop(0, nodes, body, jnp.zeros_like(x))
-    return m * nodes / best_cpu_s(loop, x, repeat=repeat)
+    return loop
 
 
 def gradient_cost(rule, steps, p, load, slip, repeat=7):
     """CPU time of the gradient of sum(DP) with respect to the six soil parameters of every
-    point, over that of the forward solve (both jitted, after a warm-up): least of ``repeat``
-    calls each, the two calls interleaved so that a change in the machine's load meets both."""
+    point, over that of the forward solve (both jitted, after a warm-up): ``(least over least,
+    median of the paired ratios)`` of ``repeat`` rounds, each a forward and a gradient call
+    back to back. This machine's speed can change by 2x within minutes; the paired median
+    compares calls that met the same speed, the least of each may pick them from different
+    spells."""
     wheel = RigidWheel(RADIUS, WIDTH)
 
     def total_dp(q):
@@ -155,40 +163,82 @@ def gradient_cost(rule, steps, p, load, slip, repeat=7):
         return jnp.sum(steady_state(soil, wheel, load, slip, rule=rule,
                                     newton_steps=steps).drawbar_pull)
     fwd, grad = jax.jit(total_dp), jax.jit(jax.grad(total_dp))
-    best = {fwd: np.inf, grad: np.inf}
-    for fn in best:
+    times = {fwd: [], grad: []}
+    for fn in times:
         jax.block_until_ready(fn(p))
-    for _ in range(repeat):
-        for fn in best:
+    for k in range(repeat):
+        for fn in (fwd, grad) if k % 2 == 0 else (grad, fwd):
             c0 = time.process_time()
             jax.block_until_ready(fn(p))
-            best[fn] = min(best[fn], time.process_time() - c0)
-    return best[grad] / best[fwd]
+            times[fn].append(time.process_time() - c0)
+    f, g = np.asarray(times[fwd]), np.asarray(times[grad])
+    return float(g.min() / f.min()), float(np.median(g / f))
 
 
-def baseline_points_per_cpu_s(src, n, repeat=3):
-    """Points per CPU-second of the default steady state of an earlier checkout ``src`` (its
-    own defaults, the same sample), run in a subprocess beside this one."""
-    code = (
-        "import sys, time, numpy as np, jax, jax.numpy as jnp\n"
-        f"sys.path.insert(0, {os.path.dirname(os.path.abspath(__file__))!r})\n"
-        "from steady_state import sample, RADIUS, WIDTH\n"
-        "import jaxterra as jt\n"
-        f"p, load, slip = sample(np.random.default_rng(0), {n})\n"
-        "dev = [jnp.asarray(a.astype(np.float32)) for a in (p, load, slip)]\n"
-        "wheel = jt.RigidWheel(RADIUS, WIDTH)\n"
-        "f = jax.jit(lambda q, l, s: jt.steady_state(jt.Soil(*[q[..., k] for k in range(6)]),"
-        " wheel, l, s).drawbar_pull)\n"
-        "jax.block_until_ready(f(*dev)); best = 1e9\n"
-        f"for _ in range({repeat}):\n"
-        "    c0 = time.process_time(); jax.block_until_ready(f(*dev))\n"
-        "    best = min(best, time.process_time() - c0)\n"
-        "print(len(load) / best, jt.__file__)\n")
-    import subprocess
-    env = dict(os.environ, PYTHONPATH=os.path.abspath(src))
-    out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True,
-                         check=True, cwd=os.path.abspath(src)).stdout.split()
-    return float(out[0]), out[1]
+_BASELINE_WORKER = """
+import sys, time, numpy as np, jax, jax.numpy as jnp
+sys.path.insert(0, {here!r})
+from steady_state import sample, RADIUS, WIDTH
+import jaxterra as jt
+p, load, slip = sample(np.random.default_rng(0), {n})
+dev = [jnp.asarray(a.astype(np.float32)) for a in (p, load, slip)]
+wheel = jt.RigidWheel(RADIUS, WIDTH)
+f = jax.jit(lambda q, l, s: jt.steady_state(jt.Soil(*[q[..., k] for k in range(6)]), wheel, l,
+                                            s).drawbar_pull)
+jax.block_until_ready(f(*dev))
+print(jt.__file__, flush=True)
+for _ in sys.stdin:
+    c0 = time.process_time()
+    jax.block_until_ready(f(*dev))
+    print(time.process_time() - c0, flush=True)
+"""
+
+
+class BaselineWorker:
+    """A subprocess holding the compiled default steady state of an earlier checkout ``src``
+    (its own defaults, the same sample of ``n`` points): each call runs it once and returns the
+    CPU seconds it took there; ``where`` is the package it imported."""
+
+    def __init__(self, src, n):
+        here = os.path.dirname(os.path.abspath(__file__))
+        env = dict(os.environ, PYTHONPATH=os.path.abspath(src))
+        self.proc = subprocess.Popen(
+            [sys.executable, "-c", _BASELINE_WORKER.format(here=here, n=n)], env=env,
+            cwd=os.path.abspath(src), text=True, stdin=subprocess.PIPE, stdout=subprocess.PIPE)
+        self.where = self.proc.stdout.readline().strip()
+
+    def __call__(self):
+        self.proc.stdin.write("run\n")
+        self.proc.stdin.flush()
+        return float(self.proc.stdout.readline())
+
+    def close(self):
+        self.proc.stdin.close()
+        self.proc.wait()
+
+
+def cpu_call(fn, *args):
+    """A zero-argument function: one call of ``fn(*args)``, returning its CPU seconds."""
+    jax.block_until_ready(fn(*args))  # warm-up (compiles)
+
+    def call():
+        c0 = time.process_time()
+        jax.block_until_ready(fn(*args))
+        return time.process_time() - c0
+    return call
+
+
+def side_by_side(calls, rounds=7):
+    """CPU seconds of each of ``calls`` (name -> zero-argument function returning its CPU
+    seconds), called in turn ``rounds`` times, the order rotated each round: name -> array
+    over rounds. Ratios of one round's entries compare calls that met the same speed of the
+    machine (this one's changes by 2x within minutes)."""
+    names = list(calls)
+    out = {k: [] for k in names}
+    for r in range(rounds):
+        for k in names[r % len(names):] + names[:r % len(names)]:
+            out[k].append(calls[k]())
+    return {k: np.asarray(v) for k, v in out.items()}
 
 
 def converged_error(z, dp, p, load, slip, m=4000):
@@ -272,14 +322,42 @@ def main(argv=None):
                                                              else 10_000_000)
     result["ceiling_in_cache_node_evals_per_cpu_s"] = ceil_cache = ceiling_in_cache(
         10_000 if args.quick else 100_000)
-    result["default_gradient_over_forward"] = gradient_cost(
-        DEFAULT_PATCH_RULE, DEFAULT_NEWTON_STEPS, *[a[:n_main] for a in dev])
+    least, paired = gradient_cost(DEFAULT_PATCH_RULE, DEFAULT_NEWTON_STEPS,
+                                  *[a[:n_main] for a in dev], repeat=9)
+    result["default_gradient_over_forward"] = paired
+    result["default_gradient_over_forward_least"] = least
     # a fit's or a sweep chunk's size, where the node loops' stored values stay in cache
-    result["default_gradient_over_forward_10k"] = gradient_cost(
-        DEFAULT_PATCH_RULE, DEFAULT_NEWTON_STEPS, *[a[:10_000] for a in dev], repeat=21)
-    if args.baseline:
-        base_pps, where = baseline_points_per_cpu_s(args.baseline, n_main)
-        result["baseline"] = {"src": where, "points_per_cpu_s": base_pps}
+    least, paired = gradient_cost(DEFAULT_PATCH_RULE, DEFAULT_NEWTON_STEPS,
+                                  *[a[:10_000] for a in dev], repeat=21)
+    result["default_gradient_over_forward_10k"] = paired
+    result["default_gradient_over_forward_10k_least"] = least
+    # --- the default's ratios (ceiling shares, the baseline), from calls side by side
+    evals = (DEFAULT_NEWTON_STEPS + 1) * PIECES * DEFAULT_PATCH_RULE.size * n_main
+    m_ceil, m_cache, nodes_cache = ((1_000_000, 10_000, 100) if args.quick
+                                    else (10_000_000, 100_000, 100))
+    x_ceil = jnp.linspace(0.01, 0.6, m_ceil, dtype=jnp.float32)
+    x_cache = jnp.linspace(0.01, 0.6, m_cache, dtype=jnp.float32)
+    calls = {"default": cpu_call(make_fn(DEFAULT_PATCH_RULE, DEFAULT_NEWTON_STEPS),
+                                 *[a[:n_main] for a in dev]),
+             "ceiling": cpu_call(jax.jit(_node), x_ceil),
+             "ceiling_in_cache": cpu_call(_node_loop(nodes_cache), x_cache)}
+    worker = BaselineWorker(args.baseline, n_main) if args.baseline else None
+    if worker is not None:
+        calls["baseline"] = worker
+    cpu = side_by_side(calls)
+    paired = {"rounds": len(cpu["default"]),
+              "share_of_ceiling": float(np.median(
+                  evals / cpu["default"] / (m_ceil / cpu["ceiling"]))),
+              "share_of_ceiling_in_cache": float(np.median(
+                  evals / cpu["default"] / (m_cache * nodes_cache / cpu["ceiling_in_cache"]))),
+              "default_points_per_cpu_s": (n_main / cpu["default"]).tolist()}
+    if worker is not None:
+        worker.close()
+        paired["baseline_points_per_cpu_s"] = (n_main / cpu["baseline"]).tolist()
+        paired["default_over_baseline_cpu"] = float(np.median(cpu["baseline"] / cpu["default"]))
+        result["baseline"] = {"src": worker.where,
+                              "points_per_cpu_s": float(np.median(n_main / cpu["baseline"]))}
+    result["default_side_by_side"] = paired
     scipy_pps = args.scipy_points / clock["wall"]
     scipy_cpu_pps = args.scipy_points / clock["cpu"]
     result.update({"scipy_points_per_s": scipy_pps, "scipy_points_per_cpu_s": scipy_cpu_pps,
@@ -320,8 +398,7 @@ def main(argv=None):
     result["default_accuracy_vs_converged_f64"] = converged_error(*measured["default"][3:5],
                                                                   p, load, slip)
     if args.baseline:
-        result["default_over_baseline_cpu"] = (result["default"]["points_per_cpu_s"]
-                                               / result["baseline"]["points_per_cpu_s"])
+        result["default_over_baseline_cpu"] = paired["default_over_baseline_cpu"]
     result["peak_rss_mb"] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
     print(json.dumps(result))
 

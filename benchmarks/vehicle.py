@@ -6,14 +6,21 @@ Scenario: the seed's validation run (Miszklevitz 1973, section V): M151A1-like v
 slope, c = 0, n = 1, K = 0.2 in, tan(phi) = 0.28, k_phi = 40 lb/in^3 (jaxterra.vehicle.seed_soil;
 k_c and k_u chosen), started at 60 in/s, dt = 1 ms, gear held in first.
 
-Usage: python benchmarks/vehicle.py [--quick]
+With ``--baseline DIR`` (a checkout of an earlier version) the 1,000-vehicle x 3 s run is
+compiled with that version's jaxterra and with this one in two subprocesses held side by side,
+then run by each in turn, seven rounds; the JSON line carries the median of the paired ratios of
+vehicle-steps per CPU-second (:func:`against_baseline`).
+
+Usage: python benchmarks/vehicle.py [--quick] [--baseline DIR]
 """
 
 from __future__ import annotations
 
 import json
 import math
+import os
 import resource
+import subprocess
 import sys
 import time
 
@@ -33,7 +40,8 @@ def _soil():
     return jv.seed_soil(40.0)
 
 
-def jax_rate(batch: int, n_steps: int, method: str):
+def _prepared(batch: int, n_steps: int, method: str):
+    """(compiled vmapped run, its argument, compile seconds) of ``batch`` vehicles."""
     vehicle = jv.m151a1()
     terrain = jv.Terrain.slope(_soil(), GRADE, length=12.0, spacing=0.02, start=-3.0)
     s0 = jv.rest_state(vehicle, terrain, x=0.0, speed=60 * INCH)
@@ -48,18 +56,76 @@ def jax_rate(batch: int, n_steps: int, method: str):
     f = jax.jit(jax.vmap(one))
     t0 = time.perf_counter()
     compiled = f.lower(kphi).compile()
-    t1 = time.perf_counter()
+    return compiled, kphi, time.perf_counter() - t0
+
+
+def jax_rate(batch: int, n_steps: int, method: str):
+    compiled, kphi, compile_s = _prepared(batch, n_steps, method)
     jax.block_until_ready(compiled(kphi))          # warm-up
-    runs = []
+    runs, cpus = [], []
     for _ in range(2):  # the better of two calls: this shared machine's speed drifts
-        t2 = time.perf_counter()
+        t2, c2 = time.perf_counter(), time.process_time()
         out = compiled(kphi)
         jax.block_until_ready(out)
         runs.append(time.perf_counter() - t2)
+        cpus.append(time.process_time() - c2)
     run_s = min(runs)
-    return {"batch": batch, "steps": n_steps, "method": method, "compile_s": t1 - t0,
+    return {"batch": batch, "steps": n_steps, "method": method, "compile_s": compile_s,
             "run_s": run_s, "vehicle_steps_per_s": batch * n_steps / run_s,
+            "vehicle_steps_per_cpu_s": batch * n_steps / min(cpus),
             "finite": bool(np.all(np.isfinite(np.asarray(out[0]))))}
+
+
+_WORKER = """
+import sys, time, jax, jaxterra
+sys.path.insert(0, {here!r})
+from vehicle import _prepared
+f, k, _ = _prepared({batch}, {steps}, "hamming")
+jax.block_until_ready(f(k))
+print(jaxterra.__file__, flush=True)
+for _ in sys.stdin:
+    c0 = time.process_time()
+    jax.block_until_ready(f(k))
+    print(time.process_time() - c0, flush=True)
+"""
+
+
+def _worker(src: str, batch: int, n_steps: int):
+    """A subprocess holding the compiled Hamming run of checkout ``src``'s jaxterra; each line
+    written to it runs it once and answers with the CPU seconds."""
+    here = os.path.dirname(os.path.abspath(__file__))
+    env = dict(os.environ, PYTHONPATH=os.path.abspath(src))
+    proc = subprocess.Popen([sys.executable, "-c", _WORKER.format(here=here, batch=batch,
+                                                                   steps=n_steps)],
+                            env=env, cwd=os.path.abspath(src), text=True,
+                            stdin=subprocess.PIPE, stdout=subprocess.PIPE)
+    return proc, proc.stdout.readline().strip()
+
+
+def against_baseline(src: str, batch: int = 1000, n_steps: int = 3000, rounds: int = 7):
+    """This version's and ``src``'s vehicle-steps per CPU-second on the same run: both
+    compiled in two subprocesses held side by side, then called in turn (the order alternating
+    round by round); the ratio is the median over rounds of the paired calls' ratios, which
+    meet the same speed of this machine (it changes by 2x within minutes)."""
+    this_src = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    workers = {"baseline": _worker(src, batch, n_steps), "this": _worker(this_src, batch,
+                                                                            n_steps)}
+    cpu = {name: [] for name in workers}
+    for k in range(rounds):
+        for name in (("baseline", "this") if k % 2 == 0 else ("this", "baseline")):
+            proc = workers[name][0]
+            proc.stdin.write("run\n")
+            proc.stdin.flush()
+            cpu[name].append(float(proc.stdout.readline()))
+    for proc, _ in workers.values():
+        proc.stdin.close()
+        proc.wait()
+    steps = batch * n_steps
+    base, this = (steps / np.asarray(cpu[n]) for n in ("baseline", "this"))
+    return {"src": workers["baseline"][1], "this_src": workers["this"][1], "batch": batch,
+            "steps": n_steps, "baseline_vehicle_steps_per_cpu_s": base.tolist(),
+            "this_vehicle_steps_per_cpu_s": this.tolist(),
+            "ratio_cpu": float(np.median(this / base))}
 
 
 # ------------------------------------------------------------------ plain NumPy / SciPy model
@@ -168,6 +234,7 @@ def scipy_rate(t_end: float):
 def main(argv=None) -> int:
     argv = sys.argv[1:] if argv is None else argv
     quick = "--quick" in argv
+    baseline = argv[argv.index("--baseline") + 1] if "--baseline" in argv else None
     steps_full = 300 if quick else 3000
     runs = []
     for batch, steps in [(1, steps_full), (100, steps_full), (1000, steps_full),
@@ -191,6 +258,8 @@ def main(argv=None) -> int:
                                   1000 * 3000 / target["vehicle_steps_per_s"]),
         "peak_rss_mib": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0,
     }
+    if baseline:
+        out["baseline"] = against_baseline(baseline)
     print(json.dumps(out))
     return 0
 
