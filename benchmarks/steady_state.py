@@ -33,7 +33,6 @@ import argparse
 import json
 import os
 import resource
-import subprocess
 import sys
 import time
 
@@ -48,6 +47,7 @@ from jax.sharding import Mesh, PartitionSpec  # noqa: E402
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import _scipy_wheel  # noqa: E402
+from _side_by_side import Worker, cpu_call, side_by_side  # noqa: E402
 
 from jaxterra.contact.geometry import vers_xms  # noqa: E402
 from jaxterra.gear import RigidWheel  # noqa: E402
@@ -175,70 +175,21 @@ def gradient_cost(rule, steps, p, load, slip, repeat=7):
     return float(g.min() / f.min()), float(np.median(g / f))
 
 
-_BASELINE_WORKER = """
-import sys, time, numpy as np, jax, jax.numpy as jnp
-sys.path.insert(0, {here!r})
+def baseline_worker(src, n):
+    """A :class:`_side_by_side.Worker` holding the default steady state of an earlier checkout
+    ``src`` (its own defaults) on the same sample of ``n`` points."""
+    return Worker(src, f"""
+import numpy as np, jax, jax.numpy as jnp
 from steady_state import sample, RADIUS, WIDTH
 import jaxterra as jt
 p, load, slip = sample(np.random.default_rng(0), {n})
 dev = [jnp.asarray(a.astype(np.float32)) for a in (p, load, slip)]
 wheel = jt.RigidWheel(RADIUS, WIDTH)
-f = jax.jit(lambda q, l, s: jt.steady_state(jt.Soil(*[q[..., k] for k in range(6)]), wheel, l,
-                                            s).drawbar_pull)
-jax.block_until_ready(f(*dev))
-print(jt.__file__, flush=True)
-for _ in sys.stdin:
-    c0 = time.process_time()
-    jax.block_until_ready(f(*dev))
-    print(time.process_time() - c0, flush=True)
-"""
-
-
-class BaselineWorker:
-    """A subprocess holding the compiled default steady state of an earlier checkout ``src``
-    (its own defaults, the same sample of ``n`` points): each call runs it once and returns the
-    CPU seconds it took there; ``where`` is the package it imported."""
-
-    def __init__(self, src, n):
-        here = os.path.dirname(os.path.abspath(__file__))
-        env = dict(os.environ, PYTHONPATH=os.path.abspath(src))
-        self.proc = subprocess.Popen(
-            [sys.executable, "-c", _BASELINE_WORKER.format(here=here, n=n)], env=env,
-            cwd=os.path.abspath(src), text=True, stdin=subprocess.PIPE, stdout=subprocess.PIPE)
-        self.where = self.proc.stdout.readline().strip()
-
-    def __call__(self):
-        self.proc.stdin.write("run\n")
-        self.proc.stdin.flush()
-        return float(self.proc.stdout.readline())
-
-    def close(self):
-        self.proc.stdin.close()
-        self.proc.wait()
-
-
-def cpu_call(fn, *args):
-    """A zero-argument function: one call of ``fn(*args)``, returning its CPU seconds."""
-    jax.block_until_ready(fn(*args))  # warm-up (compiles)
-
-    def call():
-        c0 = time.process_time()
-        jax.block_until_ready(fn(*args))
-        return time.process_time() - c0
-    return call
-
-
-def side_by_side(calls, rounds=7):
-    """CPU seconds of each of ``calls`` (name -> zero-argument function returning its CPU
-    seconds), called in turn ``rounds`` times, the order rotated each round: name -> array
-    over rounds. Ratios of one round's entries compare calls that met the same speed of the
-    machine (this one's changes by 2x within minutes)."""
-    names = list(calls)
-    out = {k: [] for k in names}
-    for r in range(rounds):
-        for k in names[r % len(names):] + names[:r % len(names)]:
-            out[k].append(calls[k]())
-    return {k: np.asarray(v) for k, v in out.items()}
+f = jax.jit(lambda q, l, s: jt.steady_state(jt.Soil(*[q[..., k] for k in range(6)]), wheel,
+                                            l, s).drawbar_pull)
+def run():
+    return f(*dev)
+""")
 
 
 def converged_error(z, dp, p, load, slip, m=4000):
@@ -341,7 +292,7 @@ def main(argv=None):
                                  *[a[:n_main] for a in dev]),
              "ceiling": cpu_call(jax.jit(_node), x_ceil),
              "ceiling_in_cache": cpu_call(_node_loop(nodes_cache), x_cache)}
-    worker = BaselineWorker(args.baseline, n_main) if args.baseline else None
+    worker = baseline_worker(args.baseline, n_main) if args.baseline else None
     if worker is not None:
         calls["baseline"] = worker
     cpu = side_by_side(calls)

@@ -8,8 +8,8 @@ k_c and k_u chosen), started at 60 in/s, dt = 1 ms, gear held in first.
 
 With ``--baseline DIR`` (a checkout of an earlier version) the 1,000-vehicle x 3 s run is
 compiled with that version's jaxterra and with this one in two subprocesses held side by side,
-then run by each in turn, seven rounds; the JSON line carries the median of the paired ratios of
-vehicle-steps per CPU-second (:func:`against_baseline`).
+then run by each in turn, seven rounds (``_side_by_side.py``); the JSON line carries the median
+of the paired ratios of vehicle-steps per CPU-second (:func:`against_baseline`).
 
 Usage: python benchmarks/vehicle.py [--quick] [--baseline DIR]
 """
@@ -20,13 +20,13 @@ import json
 import math
 import os
 import resource
-import subprocess
 import sys
 import time
 
 import jax
 import jax.numpy as jnp
 import numpy as np
+from _side_by_side import Worker, side_by_side
 from scipy import integrate
 
 from jaxterra import vehicle as jv
@@ -76,54 +76,21 @@ def jax_rate(batch: int, n_steps: int, method: str):
             "finite": bool(np.all(np.isfinite(np.asarray(out[0]))))}
 
 
-_WORKER = """
-import sys, time, jax, jaxterra
-sys.path.insert(0, {here!r})
-from vehicle import _prepared
-f, k, _ = _prepared({batch}, {steps}, "hamming")
-jax.block_until_ready(f(k))
-print(jaxterra.__file__, flush=True)
-for _ in sys.stdin:
-    c0 = time.process_time()
-    jax.block_until_ready(f(k))
-    print(time.process_time() - c0, flush=True)
-"""
-
-
-def _worker(src: str, batch: int, n_steps: int):
-    """A subprocess holding the compiled Hamming run of checkout ``src``'s jaxterra; each line
-    written to it runs it once and answers with the CPU seconds."""
-    here = os.path.dirname(os.path.abspath(__file__))
-    env = dict(os.environ, PYTHONPATH=os.path.abspath(src))
-    proc = subprocess.Popen([sys.executable, "-c", _WORKER.format(here=here, batch=batch,
-                                                                   steps=n_steps)],
-                            env=env, cwd=os.path.abspath(src), text=True,
-                            stdin=subprocess.PIPE, stdout=subprocess.PIPE)
-    return proc, proc.stdout.readline().strip()
-
-
 def against_baseline(src: str, batch: int = 1000, n_steps: int = 3000, rounds: int = 7):
-    """This version's and ``src``'s vehicle-steps per CPU-second on the same run: both
-    compiled in two subprocesses held side by side, then called in turn (the order alternating
-    round by round); the ratio is the median over rounds of the paired calls' ratios, which
-    meet the same speed of this machine (it changes by 2x within minutes)."""
+    """This version's and ``src``'s vehicle-steps per CPU-second on the same run: both compiled
+    in subprocesses held side by side and called in turn (:mod:`_side_by_side`); the ratio is
+    the median over the rounds of the paired calls' ratios."""
+    setup = (f"from vehicle import _prepared\nf, k, _ = _prepared({batch}, {n_steps}, "
+             "'hamming')\ndef run():\n    return f(k)\n")
     this_src = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-    workers = {"baseline": _worker(src, batch, n_steps), "this": _worker(this_src, batch,
-                                                                            n_steps)}
-    cpu = {name: [] for name in workers}
-    for k in range(rounds):
-        for name in (("baseline", "this") if k % 2 == 0 else ("this", "baseline")):
-            proc = workers[name][0]
-            proc.stdin.write("run\n")
-            proc.stdin.flush()
-            cpu[name].append(float(proc.stdout.readline()))
-    for proc, _ in workers.values():
-        proc.stdin.close()
-        proc.wait()
-    steps = batch * n_steps
-    base, this = (steps / np.asarray(cpu[n]) for n in ("baseline", "this"))
-    return {"src": workers["baseline"][1], "this_src": workers["this"][1], "batch": batch,
-            "steps": n_steps, "baseline_vehicle_steps_per_cpu_s": base.tolist(),
+    workers = {"baseline": Worker(src, setup), "this": Worker(this_src, setup)}
+    cpu = side_by_side(workers, rounds)
+    for w in workers.values():
+        w.close()
+    base, this = (batch * n_steps / cpu[name] for name in ("baseline", "this"))
+    return {"src": workers["baseline"].where, "this_src": workers["this"].where,
+            "batch": batch, "steps": n_steps,
+            "baseline_vehicle_steps_per_cpu_s": base.tolist(),
             "this_vehicle_steps_per_cpu_s": this.tolist(),
             "ratio_cpu": float(np.median(this / base))}
 
