@@ -21,8 +21,12 @@ CPU-second over the ceiling's), and the same arithmetic in a node loop over as m
 the main batch (:func:`ceiling_in_cache`, the stricter bound: the 1e7-element loop streams its
 arrays from memory, and the node loops, whose arrays stay in cache, can beat it); the cost of a
 gradient with respect to the soil over that of the forward solve (on the main batch and on
-10,000 points); and, with ``--baseline DIR`` (a checkout of an earlier version), that version's
-default in a subprocess, for the speed-up in points per CPU-second.
+10,000 points, the median of paired forward and gradient calls); and, with ``--baseline DIR``
+(a checkout of an earlier version), that version's default in a subprocess, for the speed-up in
+points per CPU-second. The default's shares of both ceilings and its speed-up over the baseline
+are also taken from calls side by side (``_side_by_side.py``: the default, the two ceilings and
+the baseline called in turn, 7 rounds; medians of the paired ratios, in
+``default_side_by_side``), which this machine's drifting speed does not skew.
 
 Prints ONE JSON line. ``--quick`` uses smaller batches (for a smoke test).
 """
