@@ -8,6 +8,7 @@ validation table. Without the variable, recording is a no-op.
 
 from __future__ import annotations
 
+import collections
 import json
 import os
 
@@ -68,6 +69,31 @@ def _memory_maps() -> tuple[int, int]:
             return count, int(fh.read())
     except (OSError, ValueError):
         return 0, 0
+
+
+def pytest_configure(config):
+    # pytest-xdist's loadfile hands out the test files ordered by their number of tests; keep
+    # the order pytest_collection_modifyitems gives them instead
+    if hasattr(config.option, "loadscopereorder"):
+        config.option.loadscopereorder = False
+
+
+def pytest_collection_modifyitems(config, items):
+    """Modules marked ``long_module`` first, then the others by their number of tests, most
+    first (the order pytest-xdist's loadfile would give them). Counted by tests, a long module
+    of few tests (a notebook run is one test of half a minute) was handed out last: under
+    ``-n auto`` on two cores, one worker then ran the 71 s of ``test_notebooks_runs.py`` while
+    the other stood idle for the last 30 s of the suite. Items of one module stay together
+    and in their order."""
+    counts = collections.Counter(item.nodeid.split("::")[0] for item in items)
+    first = {}
+    for k, item in enumerate(items):
+        first.setdefault(item.nodeid.split("::")[0], k)
+
+    def key(item):
+        module = item.nodeid.split("::")[0]
+        return (item.get_closest_marker("long_module") is None, -counts[module], first[module])
+    items.sort(key=key)
 
 
 @pytest.fixture(autouse=True, scope="module")

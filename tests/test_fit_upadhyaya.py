@@ -22,6 +22,8 @@ from jaxterra.seeds.upadhyaya import (  # noqa: E402
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 
+pytestmark = pytest.mark.long_module  # about 95 s: handed out first (conftest)
+
 SELECT = (3, 12, 24)  # tests 4 (moist tilled), 13 (dry tilled), 25 (dry firm)
 SLIPS = np.arange(0.0, 61.0, 10.0)
 

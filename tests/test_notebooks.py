@@ -17,6 +17,7 @@ from _notebooks import NOTEBOOKS, figure_problems, run_and_check
 
 nbformat = pytest.importorskip("nbformat")
 
+pytestmark = pytest.mark.long_module  # about 75 s: handed out first (conftest)
 RUN_HERE = NOTEBOOKS[0::2]  # the others run in tests/test_notebooks_runs.py
 
 

@@ -6,6 +6,7 @@ from __future__ import annotations
 import pytest
 from _notebooks import NOTEBOOKS, run_and_check
 
+pytestmark = pytest.mark.long_module  # about 70 s: handed out first (conftest)
 RUN_HERE = NOTEBOOKS[1::2]  # the others run in tests/test_notebooks.py
 
 
