@@ -16,9 +16,9 @@ one-axis ``Mesh``), which is how the library uses every core of a machine; the S
 runs on one core, as a researcher's script would.
 
 Also measured in the same run: the ceiling (the node's own arithmetic fused over 1e7 float32
-elements, :func:`ceiling`), so each configuration reports its share of it (node evaluations per
+elements, :func:`_node`), so each configuration reports its share of it (node evaluations per
 CPU-second over the ceiling's), and the same arithmetic in a node loop over as many points as
-the main batch (:func:`ceiling_in_cache`, the stricter bound: the 1e7-element loop streams its
+the main batch (:func:`_node_loop`, the stricter bound: the 1e7-element loop streams its
 arrays from memory, and the node loops, whose arrays stay in cache, can beat it); the cost of a
 gradient with respect to the soil over that of the forward solve (on the main batch and on
 10,000 points, the median of paired forward and gradient calls); and, with ``--baseline DIR``
@@ -126,25 +126,12 @@ def _node(x):
     return 1e-3 * (sigma * (1.0 - vx) + tau * (x - mx))
 
 
-def ceiling(m=10_000_000, repeat=3):
-    """Node evaluations per CPU-second of the node's own arithmetic (:func:`_node`), fused over
-    ``m`` float32 elements: the most one node can cost (one elementwise loop, which streams its
-    arrays from memory)."""
-    x = jnp.linspace(0.01, 0.6, m, dtype=jnp.float32)
-    return m / best_cpu_s(jax.jit(_node), x, repeat=repeat)
-
-
-def ceiling_in_cache(m=100_000, nodes=100, repeat=3):
-    """The same arithmetic as :func:`ceiling` on ``m`` points at ``nodes`` nodes, one
-    ``fori_loop`` over the nodes with an accumulator (the node loops' layout: arrays of the
-    batch's size, which stay in cache): node evaluations per CPU-second. Measured here: 448M at
-    10,000 points, 239M at 100,000, against 163M for :func:`ceiling` over 1e7 elements."""
-    x = jnp.linspace(0.01, 0.6, m, dtype=jnp.float32)
-    return m * nodes / best_cpu_s(_node_loop(nodes), x, repeat=repeat)
-
-
 def _node_loop(nodes):
-    """:func:`_node` at ``nodes`` nodes of every point, one ``fori_loop``, jitted."""
+    """:func:`_node` at ``nodes`` nodes of every point, one ``fori_loop`` with an accumulator,
+    jitted: the in-cache ceiling (the node loops' layout: arrays of the batch's size, which
+    stay in cache; the ceiling proper, ``jax.jit(_node)`` over 1e7 elements, streams its arrays
+    from memory). Measured here: 448M node evaluations per CPU-s at 10,000 points, 239M at
+    100,000, against 163M for the 1e7-element loop."""
     @jax.jit
     def loop(x):
         def body(k, acc):
@@ -167,15 +154,8 @@ def gradient_cost(rule, steps, p, load, slip, repeat=7):
         return jnp.sum(steady_state(soil, wheel, load, slip, rule=rule,
                                     newton_steps=steps).drawbar_pull)
     fwd, grad = jax.jit(total_dp), jax.jit(jax.grad(total_dp))
-    times = {fwd: [], grad: []}
-    for fn in times:
-        jax.block_until_ready(fn(p))
-    for k in range(repeat):
-        for fn in (fwd, grad) if k % 2 == 0 else (grad, fwd):
-            c0 = time.process_time()
-            jax.block_until_ready(fn(p))
-            times[fn].append(time.process_time() - c0)
-    f, g = np.asarray(times[fwd]), np.asarray(times[grad])
+    cpu = side_by_side({"fwd": cpu_call(fwd, p), "grad": cpu_call(grad, p)}, repeat)
+    f, g = cpu["fwd"], cpu["grad"]
     return float(g.min() / f.min()), float(np.median(g / f))
 
 
@@ -263,20 +243,17 @@ def main(argv=None):
     result = {"benchmark": "steady_state", "dtype": "float32", "devices": str(jax.devices()),
               "machine": f"{os.cpu_count()}-core {os.uname().machine} CPU",
               "cpu_count": os.cpu_count(), "load_average_1min": os.getloadavg()[0]}
-    measured = {}
+    measured, programs = {}, {}
     for name, (rule, steps, chunk) in configs.items():
         fn = maker.get(name, lambda r, st, chunk: make_fn(r, st, chunk=chunk))(rule, steps, chunk)
         sub = [a[:n_main] for a in dev]
         compile_s, run_s = timed(fn, *sub)
-        cpu_s = best_cpu_s(fn, *sub)  # least of 3, as the wall time and the ceiling
+        cpu_s = best_cpu_s(fn, *sub)  # least of 3, as the wall time (ceilings: medians below)
         out = jax.block_until_ready(fn(*sub))
         z, dp, t, code = (np.asarray(a) for a in out)
         measured[name] = (compile_s, run_s, cpu_s, z, dp, t, code, rule, steps, chunk)
+        programs[name] = fn
     scipy_points(range(half, args.scipy_points))
-    result["ceiling_node_evals_per_cpu_s"] = ceil = ceiling(1_000_000 if args.quick
-                                                             else 10_000_000)
-    result["ceiling_in_cache_node_evals_per_cpu_s"] = ceil_cache = ceiling_in_cache(
-        10_000 if args.quick else 100_000)
     least, paired = gradient_cost(DEFAULT_PATCH_RULE, DEFAULT_NEWTON_STEPS,
                                   *[a[:n_main] for a in dev], repeat=9)
     result["default_gradient_over_forward"] = paired
@@ -286,20 +263,23 @@ def main(argv=None):
                                   *[a[:10_000] for a in dev], repeat=21)
     result["default_gradient_over_forward_10k"] = paired
     result["default_gradient_over_forward_10k_least"] = least
-    # --- the default's ratios (ceiling shares, the baseline), from calls side by side
+    # --- both ceilings and the default's ratios (its shares, the baseline), side by side
     evals = (DEFAULT_NEWTON_STEPS + 1) * PIECES * DEFAULT_PATCH_RULE.size * n_main
     m_ceil, m_cache, nodes_cache = ((1_000_000, 10_000, 100) if args.quick
                                     else (10_000_000, 100_000, 100))
     x_ceil = jnp.linspace(0.01, 0.6, m_ceil, dtype=jnp.float32)
     x_cache = jnp.linspace(0.01, 0.6, m_cache, dtype=jnp.float32)
-    calls = {"default": cpu_call(make_fn(DEFAULT_PATCH_RULE, DEFAULT_NEWTON_STEPS),
-                                 *[a[:n_main] for a in dev]),
+    calls = {"default": cpu_call(programs["default"], *[a[:n_main] for a in dev]),
              "ceiling": cpu_call(jax.jit(_node), x_ceil),
              "ceiling_in_cache": cpu_call(_node_loop(nodes_cache), x_cache)}
     worker = baseline_worker(args.baseline, n_main) if args.baseline else None
     if worker is not None:
         calls["baseline"] = worker
     cpu = side_by_side(calls)
+    # the ceilings (median node evaluations per CPU-s), for every configuration's share
+    result["ceiling_node_evals_per_cpu_s"] = ceil = m_ceil / float(np.median(cpu["ceiling"]))
+    result["ceiling_in_cache_node_evals_per_cpu_s"] = ceil_cache = (
+        m_cache * nodes_cache / float(np.median(cpu["ceiling_in_cache"])))
     paired = {"rounds": len(cpu["default"]),
               "share_of_ceiling": float(np.median(
                   evals / cpu["default"] / (m_ceil / cpu["ceiling"]))),
